@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(kestrel VERSION 0.1.0 LANGUAGES CXX)
+
+# The board is data: it picks capacities, rates and default parameters (boards/<name>/).
+set(KESTREL_BOARD "sitl_x86_64" CACHE STRING "Board directory under boards/")
+set(KESTREL_BOARD_DIR "${CMAKE_CURRENT_SOURCE_DIR}/boards/${KESTREL_BOARD}")
+if(NOT EXISTS "${KESTREL_BOARD_DIR}/board_config.hpp")
+  message(FATAL_ERROR "Unknown board '${KESTREL_BOARD}': ${KESTREL_BOARD_DIR}/board_config.hpp missing")
+endif()
+include("${KESTREL_BOARD_DIR}/board.cmake")
+message(STATUS "Kestrel board: ${KESTREL_BOARD}")
+
+option(KESTREL_BUILD_TESTS "Build unit tests" ON)
+option(KESTREL_BUILD_BENCH "Build kestrel_bench" ON)
+option(KESTREL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+find_program(KESTREL_CCACHE ccache)
+if(KESTREL_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${KESTREL_CCACHE}")
+endif()
+
+# Same inputs give the same outputs: no FMA contraction anywhere, so host and Arm round alike.
+add_compile_options(-ffp-contract=off)
+# Eigen's malloc checks are compiled into every file so tests can forbid heap use at run time.
+add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC= EIGEN_MPL2_ONLY)
+# GCC 12 reports false dangling-pointer warnings inside Eigen's fixed-size storage.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+  add_compile_options(-Wno-dangling-pointer)
+endif()
+
+if(KESTREL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# libccd through pkg-config: Debian's CMake config hard-codes the host's libm, which breaks cross
+# builds; its .pc file reports 2.0 for the 2.1 release.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd>=2.0)
+
+add_subdirectory(core)
+add_subdirectory(hal)
+add_subdirectory(platform_linux)
+
+if(KESTREL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

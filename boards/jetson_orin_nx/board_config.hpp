@@ -1,0 +1,37 @@
+// Compile-time capacities and task rates of the jetson_orin_nx board. Every fixed-size buffer in
+// Kestrel takes its size from here, so the memory footprint is known when the binary is built.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace kestrel::board {
+
+inline constexpr const char* kName = "jetson_orin_nx";
+inline constexpr const char* kArch = "aarch64";
+
+// Capacities.
+inline constexpr std::size_t kObservationQueue = 60;   // target observations kept for prediction
+inline constexpr std::size_t kMapVoxels = 4194304;     // rolling occupancy map cells
+inline constexpr std::size_t kSearchNodePool = 65536;  // hybrid A* nodes per search
+inline constexpr std::size_t kOpenList = 16384;        // hybrid A* open-list entries
+inline constexpr std::size_t kCorridorCubes = 64;      // cubes in one flight corridor
+inline constexpr std::size_t kTrajectoryPieces = 32;   // pieces of one optimized trajectory
+inline constexpr std::size_t kLbfgsDimension = 128;    // decision variables of the back-end
+inline constexpr std::size_t kLbfgsHistory = 8;        // L-BFGS correction pairs
+
+// Task rates in Hz (the scheduler's table).
+inline constexpr std::uint32_t kLinkHz = 200;
+inline constexpr std::uint32_t kSenseHz = 30;
+inline constexpr std::uint32_t kPlanHz = 20;
+inline constexpr std::uint32_t kSetpointHz = 50;
+inline constexpr std::uint32_t kHealthHz = 10;
+
+// CPU class, used only to turn worst-case instruction counts into estimated times.
+inline constexpr const char* kCpuClass = "Cortex-A78AE";
+inline constexpr double kCpuClockGhz = 2.0;
+inline constexpr double kAssumedInstructionsPerCycle = 1.5;
+
+inline constexpr const char* kAutopilotUart = "/dev/ttyTHS0";
+
+}  // namespace kestrel::board

@@ -1,0 +1,37 @@
+// Compile-time capacities and task rates of the rpi4 board. Every fixed-size buffer in Kestrel
+// takes its size from here, so the memory footprint is known when the binary is built.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace kestrel::board {
+
+inline constexpr const char* kName = "rpi4";
+inline constexpr const char* kArch = "armhf";
+
+// Capacities.
+inline constexpr std::size_t kObservationQueue = 40;   // target observations kept for prediction
+inline constexpr std::size_t kMapVoxels = 1048576;     // rolling occupancy map cells
+inline constexpr std::size_t kSearchNodePool = 16384;  // hybrid A* nodes per search
+inline constexpr std::size_t kOpenList = 4096;         // hybrid A* open-list entries
+inline constexpr std::size_t kCorridorCubes = 32;      // cubes in one flight corridor
+inline constexpr std::size_t kTrajectoryPieces = 16;   // pieces of one optimized trajectory
+inline constexpr std::size_t kLbfgsDimension = 64;     // decision variables of the back-end
+inline constexpr std::size_t kLbfgsHistory = 5;        // L-BFGS correction pairs
+
+// Task rates in Hz (the scheduler's table).
+inline constexpr std::uint32_t kLinkHz = 200;
+inline constexpr std::uint32_t kSenseHz = 30;
+inline constexpr std::uint32_t kPlanHz = 15;
+inline constexpr std::uint32_t kSetpointHz = 50;
+inline constexpr std::uint32_t kHealthHz = 10;
+
+// CPU class, used only to turn worst-case instruction counts into estimated times.
+inline constexpr const char* kCpuClass = "Cortex-A72";
+inline constexpr double kCpuClockGhz = 1.5;
+inline constexpr double kAssumedInstructionsPerCycle = 1.0;
+
+inline constexpr const char* kAutopilotUart = "/dev/serial0";
+
+}  // namespace kestrel::board

@@ -1,0 +1,16 @@
+// The one schema of run-time parameters: every name, type, default and range lives here, and
+// both the Params struct and the parameter-file parser are generated from this list.
+// X(type, name, default, min, max, description)
+#pragma once
+
+#define KESTREL_PARAM_LIST(X)                                                                  \
+    X(int, predict_degree, 5, 2, 7, "Bezier degree of the target prediction")                  \
+    X(int, predict_window, 30, 3, 1000, "observations per fit (at most the board's queue)")    \
+    X(double, predict_time_weight, 1.2, 0.0, 1000.0, "k_t in w_i = tanh(k_t / (t_L - t_i))")   \
+    X(double, predict_regularizer_weight, 15.0, 0.0, 1.0e6, "w_p on L * int |B''|^2")          \
+    X(double, predict_horizon_s, 2.5, 0.05, 10.0, "prediction horizon t_p - t_L in seconds")   \
+    X(double, predict_max_speed, 5.0, 0.1, 100.0, "v_mp: target speed bound per axis, m/s")    \
+    X(double, predict_max_accel, 5.0, 0.1, 100.0, "a_mp: target accel bound per axis, m/s^2")  \
+    X(bool, predict_pin_latest, false, 0, 1, "force the curve through the newest observation") \
+    X(int, predict_qp_max_iterations, 60, 1, 10000, "active-set iteration budget per axis")    \
+    X(double, predict_outlier_speed, 12.0, 0.1, 1000.0, "reject observations implying more, m/s")

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Sets up (if needed), builds and runs every test: host, host with sanitizers, aarch64 under
+# qemu, and the armhf cross build (its tests under qemu too, skipping the `slow` label).
+# Prints each ctest summary and how long every stage took; exits non-zero on any failure.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+
+export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/kestrel-ccache}"
+export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-5G}"
+jobs=$(nproc)
+failures=()
+summary=()
+
+stage() {  # stage NAME COMMAND...
+  local name=$1
+  shift
+  local start=$SECONDS
+  echo "=== $name"
+  if "$@"; then
+    summary+=("$(printf '%-28s ok      %4ds' "$name" $((SECONDS - start)))")
+  else
+    summary+=("$(printf '%-28s FAILED  %4ds' "$name" $((SECONDS - start)))")
+    failures+=("$name")
+  fi
+}
+
+build() { cmake --preset "$1" >/dev/null && cmake --build --preset "$1" -j "$jobs"; }
+run_ctest() { ctest --preset "$1" -j "$jobs" 2>&1 | tail -n 40; return "${PIPESTATUS[0]}"; }
+
+stage setup scripts/setup.sh || true
+[[ ${#failures[@]} -eq 0 ]] || { printf '%s\n' "${summary[@]}"; exit 1; }
+
+stage format scripts/check_format.sh
+stage core-header-policy scripts/check_core_headers.sh
+for preset in host host-debug aarch64 armhf; do
+  stage "build $preset" build "$preset"
+  if [[ " ${failures[*]} " != *" build $preset "* ]]; then
+    stage "test $preset" run_ctest "$preset"
+  fi
+done
+stage "aarch64 binaries are Arm" bash -c \
+  'file build/aarch64/bin/* | tee /dev/stderr | grep -v "ARM aarch64" | grep -q . && exit 1 || exit 0'
+
+echo
+echo "=== summary"
+printf '%s\n' "${summary[@]}"
+if [[ ${#failures[@]} -gt 0 ]]; then
+  echo "FAILED: ${failures[*]}"
+  exit 1
+fi
+echo "all stages passed"

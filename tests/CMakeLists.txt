@@ -1,0 +1,42 @@
+# One test executable per area (compile time is what dominates CI), every test registered with
+# ctest under a label naming its area. Tests whose name contains "Slow" also get the label
+# `slow`, which the qemu runs skip.
+find_package(GTest REQUIRED)
+
+add_library(kestrel_alloc_guard OBJECT support/alloc_guard.cpp)
+target_link_libraries(kestrel_alloc_guard PUBLIC GTest::gtest)
+target_include_directories(kestrel_alloc_guard PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
+
+include(GoogleTest)
+
+function(kestrel_test_area area)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  set(target kestrel_test_${area})
+  add_executable(${target} ${sources} $<TARGET_OBJECTS:kestrel_alloc_guard>)
+  target_link_libraries(${target} PRIVATE kestrel_core kestrel_hal kestrel_alloc_guard
+                        GTest::gtest GTest::gtest_main ${ARGN})
+  target_compile_definitions(${target} PRIVATE
+    KESTREL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    KESTREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # GCC flags uninitialised reads inside Eigen expression templates on 32-bit Arm; false positives.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-maybe-uninitialized)
+  # Discovery at test time keeps cross builds from running target binaries while building.
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
+    TEST_FILTER "-*Slow*" PROPERTIES LABELS "${area}")
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
+    TEST_FILTER "*Slow*" PROPERTIES LABELS "${area};slow")
+endfunction()
+
+foreach(area base math qp predict)
+  kestrel_test_area(${area})
+endforeach()
+
+# Policy checks on the sources themselves (host only: they read files, they run no target code).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME base.core_header_policy
+           COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/check_core_headers.sh" "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(base.core_header_policy PROPERTIES LABELS base)
+endif()
