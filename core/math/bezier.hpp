@@ -65,19 +65,19 @@ class BezierCurve {
     }
 
     int degree() const { return static_cast<int>(control_points_.rows()) - 1; }
-    double startTime() const { return start_time_; }
+    double start_time() const { return start_time_; }
     double duration() const { return duration_; }
-    double endTime() const { return start_time_ + duration_; }
-    const ControlPoints& controlPoints() const { return control_points_; }
+    double end_time() const { return start_time_ + duration_; }
+    const ControlPoints& control_points() const { return control_points_; }
 
     // Normalized parameter s = (t - t0) / T; s in [0, 1] on the span.
-    double normalizedTime(double t) const { return (t - start_time_) / duration_; }
+    double normalized_time(double t) const { return (t - start_time_) / duration_; }
 
     // k-th time derivative at absolute time t (k = 0: position). Zero for k > degree.
     // Returns NaN components for non-finite t or k < 0 (never crashes).
     Point derivative(double t, int derivative_order) const {
         BasisRow row;
-        if (bezierBasisRow(degree(), start_time_, duration_, t, derivative_order, &row) !=
+        if (bezier_basis_row(degree(), start_time_, duration_, t, derivative_order, &row) !=
             MathStatus::kOk) {
             return Point::Constant(std::numeric_limits<double>::quiet_NaN());
         }
@@ -96,15 +96,15 @@ class BezierCurve {
     Point acceleration(double t) const { return derivative(t, 2); }
 
     // The k-th derivative as a Bezier curve of degree max(n - k, 0) on the same span
-    // (hodograph; control points D_k c with D_k from bezierDerivativeMatrix, i.e. time-scaled).
+    // (hodograph; control points D_k c with D_k from bezier_derivative_matrix, i.e. time-scaled).
     // For k > n this is the degree-0 zero curve. Fails only for k < 0 or null output.
-    MathStatus derivativeCurve(int derivative_order, BezierCurve* curve) const {
+    MathStatus derivative_curve(int derivative_order, BezierCurve* curve) const {
         if (curve == nullptr) {
             return MathStatus::kNullOutput;
         }
         BoundedMatrix difference;
         const MathStatus status =
-            bezierDerivativeMatrix(degree(), duration_, derivative_order, &difference);
+            bezier_derivative_matrix(degree(), duration_, derivative_order, &difference);
         if (status != MathStatus::kOk) {
             return status;
         }
@@ -123,15 +123,15 @@ class BezierCurve {
     }
 
     // Velocity control points (n/T) (c_{i+1} - c_i) as a degree n-1 curve.
-    BezierCurve velocityCurve() const { return derivativeCurveOrZero(1); }
+    BezierCurve velocity_curve() const { return derivative_curve_or_zero(1); }
     // Acceleration control points n(n-1)/T^2 (c_{i+2} - 2 c_{i+1} + c_i) as a degree n-2 curve.
-    BezierCurve accelerationCurve() const { return derivativeCurveOrZero(2); }
+    BezierCurve acceleration_curve() const { return derivative_curve_or_zero(2); }
 
   private:
-    BezierCurve derivativeCurveOrZero(int derivative_order) const {
+    BezierCurve derivative_curve_or_zero(int derivative_order) const {
         BezierCurve result;
         // Cannot fail for a positive order on a valid curve; keep the zero curve otherwise.
-        (void)derivativeCurve(derivative_order, &result);
+        (void)derivative_curve(derivative_order, &result);
         return result;
     }
 

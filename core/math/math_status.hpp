@@ -16,7 +16,7 @@ enum class MathStatus : std::uint8_t {
     kNullOutput,              // output pointer is null
 };
 
-constexpr const char* toString(MathStatus status) {
+constexpr const char* to_string(MathStatus status) {
     switch (status) {
         case MathStatus::kOk:
             return "ok";

@@ -11,7 +11,7 @@ struct LocalPolynomials {
 };
 
 // In place: poly (degree current_degree) *= (constant + slope * u).
-void multiplyByLinearFactor(double* poly, int current_degree, double constant, double slope) {
+void multiply_by_linear_factor(double* poly, int current_degree, double constant, double slope) {
     poly[current_degree + 1] = slope * poly[current_degree];
     for (int p = current_degree; p >= 1; --p) {
         poly[p] = constant * poly[p] + slope * poly[p - 1];
@@ -21,8 +21,8 @@ void multiplyByLinearFactor(double* poly, int current_degree, double constant, d
 
 // Gram matrix of the k-th u-derivatives of `count` polynomials of degree <= max_power over
 // u in [-half_width, half_width].
-void gramOfLocalPolynomials(const LocalPolynomials& polynomials, int count, int max_power,
-                            int derivative_order, double half_width, BoundedMatrix* gram) {
+void gram_of_local_polynomials(const LocalPolynomials& polynomials, int count, int max_power,
+                               int derivative_order, double half_width, BoundedMatrix* gram) {
     gram->setZero(count, count);
     if (derivative_order > max_power || !(half_width > 0.0)) {
         return;
@@ -31,7 +31,7 @@ void gramOfLocalPolynomials(const LocalPolynomials& polynomials, int count, int 
     LocalPolynomials derived;
     for (int i = 0; i < count; ++i) {
         for (int p = 0; p <= derived_max_power; ++p) {
-            derived.coefficients[i][p] = fallingFactorial(p + derivative_order, derivative_order) *
+            derived.coefficients[i][p] = falling_factorial(p + derivative_order, derivative_order) *
                                          polynomials.coefficients[i][p + derivative_order];
         }
     }
@@ -58,7 +58,7 @@ void gramOfLocalPolynomials(const LocalPolynomials& polynomials, int count, int 
     }
 }
 
-MathStatus checkInterval(double interval_begin, double interval_end) {
+MathStatus check_interval(double interval_begin, double interval_end) {
     if (!std::isfinite(interval_begin) || !std::isfinite(interval_end)) {
         return MathStatus::kNonFiniteInput;
     }
@@ -70,12 +70,12 @@ MathStatus checkInterval(double interval_begin, double interval_end) {
 
 }  // namespace
 
-MathStatus bezierGramMatrix(int degree, double start_time, double duration, double interval_begin,
-                            double interval_end, int derivative_order, BoundedMatrix* gram) {
+MathStatus bezier_gram_matrix(int degree, double start_time, double duration, double interval_begin,
+                              double interval_end, int derivative_order, BoundedMatrix* gram) {
     if (gram == nullptr) {
         return MathStatus::kNullOutput;
     }
-    if (!isValidBezierDegree(degree)) {
+    if (!is_valid_bezier_degree(degree)) {
         return MathStatus::kInvalidDegree;
     }
     if (!std::isfinite(duration) || !(duration > 0.0)) {
@@ -87,7 +87,7 @@ MathStatus bezierGramMatrix(int degree, double start_time, double duration, doub
     if (!std::isfinite(start_time)) {
         return MathStatus::kNonFiniteInput;
     }
-    const MathStatus interval_status = checkInterval(interval_begin, interval_end);
+    const MathStatus interval_status = check_interval(interval_begin, interval_end);
     if (interval_status != MathStatus::kOk) {
         return interval_status;
     }
@@ -102,22 +102,22 @@ MathStatus bezierGramMatrix(int degree, double start_time, double duration, doub
     LocalPolynomials basis;
     for (int i = 0; i <= degree; ++i) {
         double* poly = basis.coefficients[i];
-        poly[0] = binomialCoefficient(degree, i);
+        poly[0] = binomial_coefficient(degree, i);
         int current_degree = 0;
         for (int r = 0; r < i; ++r) {
-            multiplyByLinearFactor(poly, current_degree++, s_mid, slope);
+            multiply_by_linear_factor(poly, current_degree++, s_mid, slope);
         }
         for (int r = 0; r < degree - i; ++r) {
-            multiplyByLinearFactor(poly, current_degree++, one_minus_s_mid, -slope);
+            multiply_by_linear_factor(poly, current_degree++, one_minus_s_mid, -slope);
         }
     }
     // u is absolute time, so u-derivatives are already t-derivatives (no extra scaling).
-    gramOfLocalPolynomials(basis, degree + 1, degree, derivative_order, half_width, gram);
+    gram_of_local_polynomials(basis, degree + 1, degree, derivative_order, half_width, gram);
     return MathStatus::kOk;
 }
 
-MathStatus monomialBasisRow(int degree, double reference_time, double t, int derivative_order,
-                            BasisRow* row) {
+MathStatus monomial_basis_row(int degree, double reference_time, double t, int derivative_order,
+                              BasisRow* row) {
     if (row == nullptr) {
         return MathStatus::kNullOutput;
     }
@@ -134,14 +134,14 @@ MathStatus monomialBasisRow(int degree, double reference_time, double t, int der
     row->setZero(degree + 1);
     double tau_power = 1.0;  // tau^(j - k)
     for (int j = derivative_order; j <= degree; ++j) {
-        (*row)(j) = fallingFactorial(j, derivative_order) * tau_power;
+        (*row)(j) = falling_factorial(j, derivative_order) * tau_power;
         tau_power *= tau;
     }
     return MathStatus::kOk;
 }
 
-MathStatus monomialGramMatrix(int degree, double reference_time, double interval_begin,
-                              double interval_end, int derivative_order, BoundedMatrix* gram) {
+MathStatus monomial_gram_matrix(int degree, double reference_time, double interval_begin,
+                                double interval_end, int derivative_order, BoundedMatrix* gram) {
     if (gram == nullptr) {
         return MathStatus::kNullOutput;
     }
@@ -154,7 +154,7 @@ MathStatus monomialGramMatrix(int degree, double reference_time, double interval
     if (!std::isfinite(reference_time)) {
         return MathStatus::kNonFiniteInput;
     }
-    const MathStatus interval_status = checkInterval(interval_begin, interval_end);
+    const MathStatus interval_status = check_interval(interval_begin, interval_end);
     if (interval_status != MathStatus::kOk) {
         return interval_status;
     }
@@ -166,10 +166,10 @@ MathStatus monomialGramMatrix(int degree, double reference_time, double interval
         double* poly = basis.coefficients[j];
         poly[0] = 1.0;
         for (int r = 0; r < j; ++r) {
-            multiplyByLinearFactor(poly, r, tau_mid, 1.0);  // (t - t_ref) = tau_mid + u
+            multiply_by_linear_factor(poly, r, tau_mid, 1.0);  // (t - t_ref) = tau_mid + u
         }
     }
-    gramOfLocalPolynomials(basis, degree + 1, degree, derivative_order, half_width, gram);
+    gram_of_local_polynomials(basis, degree + 1, degree, derivative_order, half_width, gram);
     return MathStatus::kOk;
 }
 

@@ -21,17 +21,17 @@ namespace kestrel::math {
 // Q_k ((n+1)x(n+1)) for a degree-n Bezier curve on [start_time, start_time + duration] over
 // [interval_begin, interval_end]. interval_end == interval_begin gives the zero matrix;
 // interval_end < interval_begin is kInvalidInterval. k > n gives the zero matrix.
-MathStatus bezierGramMatrix(int degree, double start_time, double duration, double interval_begin,
-                            double interval_end, int derivative_order, BoundedMatrix* gram);
+MathStatus bezier_gram_matrix(int degree, double start_time, double duration, double interval_begin,
+                              double interval_end, int derivative_order, BoundedMatrix* gram);
 
 // Row r with p^(k)(t) = r * a: r_j = j!/(j-k)! (t - t_ref)^(j-k) for j >= k, else 0.
-MathStatus monomialBasisRow(int degree, double reference_time, double t, int derivative_order,
-                            BasisRow* row);
+MathStatus monomial_basis_row(int degree, double reference_time, double t, int derivative_order,
+                              BasisRow* row);
 
 // G_k ((n+1)x(n+1)) for p(t) = sum_{j=0}^{n} a_j (t - reference_time)^j, n <= kMaxPolynomialDegree.
-// Same interval conventions as bezierGramMatrix; the interval may be on either side of (or
+// Same interval conventions as bezier_gram_matrix; the interval may be on either side of (or
 // contain) reference_time.
-MathStatus monomialGramMatrix(int degree, double reference_time, double interval_begin,
-                              double interval_end, int derivative_order, BoundedMatrix* gram);
+MathStatus monomial_gram_matrix(int degree, double reference_time, double interval_begin,
+                                double interval_end, int derivative_order, BoundedMatrix* gram);
 
 }  // namespace kestrel::math

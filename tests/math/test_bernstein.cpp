@@ -26,13 +26,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Parameters inside, at the ends of, and outside [0, 1] (extrapolation up to s ~ 2.7).
 constexpr double kParameters[] = {-1.3, -0.2, 0.0, 0.25, 0.5, 0.9, 1.0, 1.7, 2.72};
 
-static_assert(binomialCoefficient(7, 3) == 35.0, "binomial table");
-static_assert(binomialCoefficient(14, 7) == 3432.0, "binomial table reaches 2n");
-static_assert(binomialCoefficient(5, 6) == 0.0 && binomialCoefficient(-1, 0) == 0.0, "range");
-static_assert(fallingFactorial(7, 3) == 210.0 && fallingFactorial(4, 0) == 1.0, "falling");
+static_assert(binomial_coefficient(7, 3) == 35.0, "binomial table");
+static_assert(binomial_coefficient(14, 7) == 3432.0, "binomial table reaches 2n");
+static_assert(binomial_coefficient(5, 6) == 0.0 && binomial_coefficient(-1, 0) == 0.0, "range");
+static_assert(falling_factorial(7, 3) == 210.0 && falling_factorial(4, 0) == 1.0, "falling");
 
-double directBernstein(int n, int i, double s) {
-    return binomialCoefficient(n, i) * std::pow(s, i) * std::pow(1.0 - s, n - i);
+double direct_bernstein(int n, int i, double s) {
+    return binomial_coefficient(n, i) * std::pow(s, i) * std::pow(1.0 - s, n - i);
 }
 
 TEST(Binomial, MatchesFactorialFormula) {
@@ -40,7 +40,7 @@ TEST(Binomial, MatchesFactorialFormula) {
         for (int k = 0; k <= n; ++k) {
             const double expected =
                 std::tgamma(n + 1.0) / (std::tgamma(k + 1.0) * std::tgamma(n - k + 1.0));
-            EXPECT_NEAR(binomialCoefficient(n, k), expected, 1e-9 * expected) << n << "," << k;
+            EXPECT_NEAR(binomial_coefficient(n, k), expected, 1e-9 * expected) << n << "," << k;
         }
     }
 }
@@ -51,7 +51,7 @@ TEST(Bernstein, PartitionOfUnityAndDerivativesSumToZero) {
         for (double s : kParameters) {
             for (int k = 0; k <= 3; ++k) {
                 BasisRow basis;
-                ASSERT_EQ(bernsteinBasis(n, s, k, &basis), MathStatus::kOk);
+                ASSERT_EQ(bernstein_basis(n, s, k, &basis), MathStatus::kOk);
                 ASSERT_EQ(basis.size(), n + 1);
                 // Tolerance relative to the sum of magnitudes (large when extrapolating).
                 const double expected = (k == 0) ? 1.0 : 0.0;
@@ -66,9 +66,9 @@ TEST(Bernstein, ValuesMatchClosedForm) {
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         for (double s : kParameters) {
             BasisRow basis;
-            ASSERT_EQ(bernsteinBasis(n, s, 0, &basis), MathStatus::kOk);
+            ASSERT_EQ(bernstein_basis(n, s, 0, &basis), MathStatus::kOk);
             for (int i = 0; i <= n; ++i) {
-                const double expected = directBernstein(n, i, s);
+                const double expected = direct_bernstein(n, i, s);
                 EXPECT_NEAR(basis(i), expected, 1e-13 * (1.0 + std::abs(expected)));
             }
         }
@@ -79,8 +79,8 @@ TEST(Bernstein, EndpointInterpolation) {
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         BasisRow at_start;
         BasisRow at_end;
-        ASSERT_EQ(bernsteinBasis(n, 0.0, 0, &at_start), MathStatus::kOk);
-        ASSERT_EQ(bernsteinBasis(n, 1.0, 0, &at_end), MathStatus::kOk);
+        ASSERT_EQ(bernstein_basis(n, 0.0, 0, &at_start), MathStatus::kOk);
+        ASSERT_EQ(bernstein_basis(n, 1.0, 0, &at_end), MathStatus::kOk);
         for (int i = 0; i <= n; ++i) {
             EXPECT_EQ(at_start(i), i == 0 ? 1.0 : 0.0);
             EXPECT_EQ(at_end(i), i == n ? 1.0 : 0.0);
@@ -98,9 +98,9 @@ TEST(Bernstein, DerivativesMatchCentralDifferences) {
                 BasisRow derivative;
                 BasisRow forward;
                 BasisRow backward;
-                ASSERT_EQ(bernsteinBasis(n, s, k, &derivative), MathStatus::kOk);
-                ASSERT_EQ(bernsteinBasis(n, s + kStep, k - 1, &forward), MathStatus::kOk);
-                ASSERT_EQ(bernsteinBasis(n, s - kStep, k - 1, &backward), MathStatus::kOk);
+                ASSERT_EQ(bernstein_basis(n, s, k, &derivative), MathStatus::kOk);
+                ASSERT_EQ(bernstein_basis(n, s + kStep, k - 1, &forward), MathStatus::kOk);
+                ASSERT_EQ(bernstein_basis(n, s - kStep, k - 1, &backward), MathStatus::kOk);
                 const double scale =
                     1.0 + forward.cwiseAbs().maxCoeff() + derivative.cwiseAbs().maxCoeff();
                 for (int i = 0; i <= n; ++i) {
@@ -116,7 +116,7 @@ TEST(Bernstein, DerivativesMatchCentralDifferences) {
 TEST(Bernstein, OrderAboveDegreeIsZero) {
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         BasisRow basis;
-        ASSERT_EQ(bernsteinBasis(n, 0.3, n + 1, &basis), MathStatus::kOk);
+        ASSERT_EQ(bernstein_basis(n, 0.3, n + 1, &basis), MathStatus::kOk);
         EXPECT_EQ(basis.size(), n + 1);
         EXPECT_EQ(basis.cwiseAbs().maxCoeff(), 0.0);
     }
@@ -124,35 +124,35 @@ TEST(Bernstein, OrderAboveDegreeIsZero) {
 
 TEST(Bernstein, InvalidArgumentsRejectedAndOutputUntouched) {
     BasisRow basis = BasisRow::Constant(3, 42.0);
-    EXPECT_EQ(bernsteinBasis(-1, 0.5, 0, &basis), MathStatus::kInvalidDegree);
-    EXPECT_EQ(bernsteinBasis(kMaxBezierDegree + 1, 0.5, 0, &basis), MathStatus::kInvalidDegree);
-    EXPECT_EQ(bernsteinBasis(3, 0.5, -1, &basis), MathStatus::kInvalidDerivativeOrder);
-    EXPECT_EQ(bernsteinBasis(3, kNaN, 0, &basis), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(bernsteinBasis(3, kInf, 0, &basis), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(bernsteinBasis(3, 0.5, 0, nullptr), MathStatus::kNullOutput);
+    EXPECT_EQ(bernstein_basis(-1, 0.5, 0, &basis), MathStatus::kInvalidDegree);
+    EXPECT_EQ(bernstein_basis(kMaxBezierDegree + 1, 0.5, 0, &basis), MathStatus::kInvalidDegree);
+    EXPECT_EQ(bernstein_basis(3, 0.5, -1, &basis), MathStatus::kInvalidDerivativeOrder);
+    EXPECT_EQ(bernstein_basis(3, kNaN, 0, &basis), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(bernstein_basis(3, kInf, 0, &basis), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(bernstein_basis(3, 0.5, 0, nullptr), MathStatus::kNullOutput);
     EXPECT_EQ(basis.size(), 3);
     EXPECT_EQ(basis(0), 42.0);
 
-    EXPECT_EQ(bezierBasisRow(3, 0.0, 0.0, 0.5, 0, &basis), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierBasisRow(3, 0.0, -1.0, 0.5, 0, &basis), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierBasisRow(3, 0.0, kNaN, 0.5, 0, &basis), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierBasisRow(3, 0.0, kInf, 0.5, 0, &basis), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierBasisRow(3, kNaN, 1.0, 0.5, 0, &basis), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(bezierBasisRow(3, 0.0, 1.0, kNaN, 0, &basis), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(bezierBasisRow(3, 0.0, 1e-300, 1e300, 0, &basis), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(bezierBasisRow(8, 0.0, 1.0, 0.5, 0, &basis), MathStatus::kInvalidDegree);
-    EXPECT_EQ(bezierBasisRow(3, 0.0, 1.0, 0.5, -2, &basis), MathStatus::kInvalidDerivativeOrder);
-    EXPECT_EQ(bezierBasisRow(3, 0.0, 1.0, 0.5, 0, nullptr), MathStatus::kNullOutput);
+    EXPECT_EQ(bezier_basis_row(3, 0.0, 0.0, 0.5, 0, &basis), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_basis_row(3, 0.0, -1.0, 0.5, 0, &basis), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_basis_row(3, 0.0, kNaN, 0.5, 0, &basis), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_basis_row(3, 0.0, kInf, 0.5, 0, &basis), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_basis_row(3, kNaN, 1.0, 0.5, 0, &basis), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(bezier_basis_row(3, 0.0, 1.0, kNaN, 0, &basis), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(bezier_basis_row(3, 0.0, 1e-300, 1e300, 0, &basis), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(bezier_basis_row(8, 0.0, 1.0, 0.5, 0, &basis), MathStatus::kInvalidDegree);
+    EXPECT_EQ(bezier_basis_row(3, 0.0, 1.0, 0.5, -2, &basis), MathStatus::kInvalidDerivativeOrder);
+    EXPECT_EQ(bezier_basis_row(3, 0.0, 1.0, 0.5, 0, nullptr), MathStatus::kNullOutput);
     EXPECT_EQ(basis(0), 42.0);
 
     BoundedMatrix matrix = BoundedMatrix::Constant(2, 2, 42.0);
-    EXPECT_EQ(bernsteinToMonomialMatrix(8, &matrix), MathStatus::kInvalidDegree);
-    EXPECT_EQ(bernsteinToMonomialMatrix(2, nullptr), MathStatus::kNullOutput);
-    EXPECT_EQ(bezierDerivativeMatrix(8, 1.0, 1, &matrix), MathStatus::kInvalidDegree);
-    EXPECT_EQ(bezierDerivativeMatrix(3, 0.0, 1, &matrix), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierDerivativeMatrix(3, kNaN, 1, &matrix), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierDerivativeMatrix(3, 1.0, -1, &matrix), MathStatus::kInvalidDerivativeOrder);
-    EXPECT_EQ(bezierDerivativeMatrix(3, 1.0, 1, nullptr), MathStatus::kNullOutput);
+    EXPECT_EQ(bernstein_to_monomial_matrix(8, &matrix), MathStatus::kInvalidDegree);
+    EXPECT_EQ(bernstein_to_monomial_matrix(2, nullptr), MathStatus::kNullOutput);
+    EXPECT_EQ(bezier_derivative_matrix(8, 1.0, 1, &matrix), MathStatus::kInvalidDegree);
+    EXPECT_EQ(bezier_derivative_matrix(3, 0.0, 1, &matrix), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_derivative_matrix(3, kNaN, 1, &matrix), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_derivative_matrix(3, 1.0, -1, &matrix), MathStatus::kInvalidDerivativeOrder);
+    EXPECT_EQ(bezier_derivative_matrix(3, 1.0, 1, nullptr), MathStatus::kNullOutput);
     EXPECT_EQ(matrix(0, 0), 42.0);
 }
 
@@ -165,8 +165,8 @@ TEST(Bernstein, TimeRowIsScaledParameterRow) {
             for (int k = 0; k <= 3; ++k) {
                 BasisRow in_s;
                 BasisRow in_t;
-                ASSERT_EQ(bernsteinBasis(n, s, k, &in_s), MathStatus::kOk);
-                ASSERT_EQ(bezierBasisRow(n, start, duration, start + s * duration, k, &in_t),
+                ASSERT_EQ(bernstein_basis(n, s, k, &in_s), MathStatus::kOk);
+                ASSERT_EQ(bezier_basis_row(n, start, duration, start + s * duration, k, &in_t),
                           MathStatus::kOk);
                 const double time_scale = std::pow(duration, -k);
                 for (int i = 0; i <= n; ++i) {
@@ -181,11 +181,11 @@ TEST(Bernstein, TimeRowIsScaledParameterRow) {
 TEST(Bernstein, MonomialConversionReproducesBasis) {
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         BoundedMatrix conversion;
-        ASSERT_EQ(bernsteinToMonomialMatrix(n, &conversion), MathStatus::kOk);
+        ASSERT_EQ(bernstein_to_monomial_matrix(n, &conversion), MathStatus::kOk);
         ASSERT_EQ(conversion.rows(), n + 1);
         for (double s : kParameters) {
             BasisRow basis;
-            ASSERT_EQ(bernsteinBasis(n, s, 0, &basis), MathStatus::kOk);
+            ASSERT_EQ(bernstein_basis(n, s, 0, &basis), MathStatus::kOk);
             for (int i = 0; i <= n; ++i) {
                 double value = 0.0;
                 for (int p = n; p >= 0; --p) {
@@ -201,11 +201,11 @@ TEST(Bernstein, DerivativeMatrixStructure) {
     const double duration = 1.45;
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         BoundedMatrix identity;
-        ASSERT_EQ(bezierDerivativeMatrix(n, duration, 0, &identity), MathStatus::kOk);
+        ASSERT_EQ(bezier_derivative_matrix(n, duration, 0, &identity), MathStatus::kOk);
         EXPECT_TRUE(identity.isIdentity(0.0));
 
         BoundedMatrix velocity;
-        ASSERT_EQ(bezierDerivativeMatrix(n, duration, 1, &velocity), MathStatus::kOk);
+        ASSERT_EQ(bezier_derivative_matrix(n, duration, 1, &velocity), MathStatus::kOk);
         if (n == 0) {
             EXPECT_EQ(velocity.rows(), 1);
             EXPECT_EQ(velocity.cwiseAbs().maxCoeff(), 0.0);
@@ -220,7 +220,7 @@ TEST(Bernstein, DerivativeMatrixStructure) {
         }
         if (n >= 2) {
             BoundedMatrix acceleration;
-            ASSERT_EQ(bezierDerivativeMatrix(n, duration, 2, &acceleration), MathStatus::kOk);
+            ASSERT_EQ(bezier_derivative_matrix(n, duration, 2, &acceleration), MathStatus::kOk);
             ASSERT_EQ(acceleration.rows(), n - 1);
             const double scale = n * (n - 1) / (duration * duration);
             for (int r = 0; r < n - 1; ++r) {

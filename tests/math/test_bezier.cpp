@@ -34,7 +34,7 @@ constexpr double kTimes[] = {kStartTime - 1.0,
                              kStartTime + kDuration + 1.1,
                              kStartTime + kDuration + 2.5};
 
-BezierCurve3::ControlPoints randomControlPoints(int degree, unsigned seed) {
+BezierCurve3::ControlPoints random_control_points(int degree, unsigned seed) {
     std::mt19937 generator(seed);
     std::uniform_real_distribution<double> distribution(-2.0, 2.0);
     BezierCurve3::ControlPoints points(degree + 1, 3);
@@ -46,18 +46,18 @@ BezierCurve3::ControlPoints randomControlPoints(int degree, unsigned seed) {
     return points;
 }
 
-BezierCurve3 makeCurve(int degree, unsigned seed) {
+BezierCurve3 make_curve(int degree, unsigned seed) {
     BezierCurve3 curve;
     EXPECT_EQ(
-        BezierCurve3::create(kStartTime, kDuration, randomControlPoints(degree, seed), &curve),
+        BezierCurve3::create(kStartTime, kDuration, random_control_points(degree, seed), &curve),
         MathStatus::kOk);
     return curve;
 }
 
 // Independent reference: de Casteljau at parameter s (valid as a polynomial identity for any
 // s). If left_points is given it receives the control points of the curve restricted to [0, s].
-Eigen::Vector3d deCasteljau(const BezierCurve3::ControlPoints& points, double s,
-                            BezierCurve3::ControlPoints* left_points = nullptr) {
+Eigen::Vector3d de_casteljau(const BezierCurve3::ControlPoints& points, double s,
+                             BezierCurve3::ControlPoints* left_points = nullptr) {
     BezierCurve3::ControlPoints work = points;
     const int n = static_cast<int>(points.rows()) - 1;
     if (left_points != nullptr) {
@@ -75,7 +75,7 @@ Eigen::Vector3d deCasteljau(const BezierCurve3::ControlPoints& points, double s,
     return work.row(0).transpose();
 }
 
-double scaleOf(const Eigen::Vector3d& v) { return 1.0 + v.cwiseAbs().maxCoeff(); }
+double scale_of(const Eigen::Vector3d& v) { return 1.0 + v.cwiseAbs().maxCoeff(); }
 
 TEST(BezierCurve, DefaultIsZeroConstant) {
     const BezierCurve3 curve;
@@ -87,27 +87,27 @@ TEST(BezierCurve, DefaultIsZeroConstant) {
 TEST(BezierCurve, EndpointInterpolationAndTangents) {
     NoMallocScope no_malloc;
     for (int n = 1; n <= kMaxBezierDegree; ++n) {
-        const BezierCurve3 curve = makeCurve(n, 100u + static_cast<unsigned>(n));
-        const auto& c = curve.controlPoints();
+        const BezierCurve3 curve = make_curve(n, 100u + static_cast<unsigned>(n));
+        const auto& c = curve.control_points();
         EXPECT_EQ(curve.degree(), n);
-        EXPECT_DOUBLE_EQ(curve.endTime(), kStartTime + kDuration);
+        EXPECT_DOUBLE_EQ(curve.end_time(), kStartTime + kDuration);
         EXPECT_LT((curve.position(kStartTime) - c.row(0).transpose()).norm(), 1e-14);
-        EXPECT_LT((curve.position(curve.endTime()) - c.row(n).transpose()).norm(), 1e-13);
+        EXPECT_LT((curve.position(curve.end_time()) - c.row(n).transpose()).norm(), 1e-13);
         const Eigen::Vector3d start_tangent = (n / kDuration) * (c.row(1) - c.row(0)).transpose();
         const Eigen::Vector3d end_tangent = (n / kDuration) * (c.row(n) - c.row(n - 1)).transpose();
         EXPECT_LT((curve.velocity(kStartTime) - start_tangent).norm(), 1e-13);
-        EXPECT_LT((curve.velocity(curve.endTime()) - end_tangent).norm(), 1e-12);
+        EXPECT_LT((curve.velocity(curve.end_time()) - end_tangent).norm(), 1e-12);
     }
 }
 
 TEST(BezierCurve, PositionMatchesDeCasteljauIncludingExtrapolation) {
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
-        const BezierCurve3 curve = makeCurve(n, 200u + static_cast<unsigned>(n));
+        const BezierCurve3 curve = make_curve(n, 200u + static_cast<unsigned>(n));
         for (double t : kTimes) {
             const Eigen::Vector3d expected =
-                deCasteljau(curve.controlPoints(), curve.normalizedTime(t));
+                de_casteljau(curve.control_points(), curve.normalized_time(t));
             EXPECT_LT((curve.position(t) - expected).cwiseAbs().maxCoeff(),
-                      1e-12 * scaleOf(expected))
+                      1e-12 * scale_of(expected))
                 << "n=" << n << " t=" << t;
         }
     }
@@ -116,14 +116,14 @@ TEST(BezierCurve, PositionMatchesDeCasteljauIncludingExtrapolation) {
 TEST(BezierCurve, DerivativesMatchCentralDifferences) {
     constexpr double kStep = 1e-5;
     for (int n = 1; n <= kMaxBezierDegree; ++n) {
-        const BezierCurve3 curve = makeCurve(n, 300u + static_cast<unsigned>(n));
+        const BezierCurve3 curve = make_curve(n, 300u + static_cast<unsigned>(n));
         for (double t : kTimes) {
             for (int k = 1; k <= 3; ++k) {
                 const Eigen::Vector3d exact = curve.derivative(t, k);
                 const Eigen::Vector3d difference =
                     (curve.derivative(t + kStep, k - 1) - curve.derivative(t - kStep, k - 1)) /
                     (2.0 * kStep);
-                const double scale = scaleOf(exact) + scaleOf(curve.derivative(t, k - 1));
+                const double scale = scale_of(exact) + scale_of(curve.derivative(t, k - 1));
                 EXPECT_LT((exact - difference).cwiseAbs().maxCoeff(), 1e-7 * scale)
                     << "n=" << n << " t=" << t << " k=" << k;
             }
@@ -134,36 +134,36 @@ TEST(BezierCurve, DerivativesMatchCentralDifferences) {
 TEST(BezierCurve, DerivativesMatchHodographCurves) {
     NoMallocScope no_malloc;
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
-        const BezierCurve3 curve = makeCurve(n, 400u + static_cast<unsigned>(n));
-        const BezierCurve3 velocity_curve = curve.velocityCurve();
-        const BezierCurve3 acceleration_curve = curve.accelerationCurve();
+        const BezierCurve3 curve = make_curve(n, 400u + static_cast<unsigned>(n));
+        const BezierCurve3 velocity_curve = curve.velocity_curve();
+        const BezierCurve3 acceleration_curve = curve.acceleration_curve();
         EXPECT_EQ(velocity_curve.degree(), n >= 1 ? n - 1 : 0);
         EXPECT_EQ(acceleration_curve.degree(), n >= 2 ? n - 2 : 0);
-        EXPECT_EQ(velocity_curve.startTime(), curve.startTime());
+        EXPECT_EQ(velocity_curve.start_time(), curve.start_time());
         EXPECT_EQ(velocity_curve.duration(), curve.duration());
         BezierCurve3 jerk_curve;
-        ASSERT_EQ(curve.derivativeCurve(3, &jerk_curve), MathStatus::kOk);
+        ASSERT_EQ(curve.derivative_curve(3, &jerk_curve), MathStatus::kOk);
         for (double t : kTimes) {
             const Eigen::Vector3d v = curve.velocity(t);
             const Eigen::Vector3d a = curve.acceleration(t);
             const Eigen::Vector3d j = curve.derivative(t, 3);
-            EXPECT_LT((v - velocity_curve.position(t)).cwiseAbs().maxCoeff(), 1e-12 * scaleOf(v));
+            EXPECT_LT((v - velocity_curve.position(t)).cwiseAbs().maxCoeff(), 1e-12 * scale_of(v));
             EXPECT_LT((a - acceleration_curve.position(t)).cwiseAbs().maxCoeff(),
-                      1e-12 * scaleOf(a));
-            EXPECT_LT((a - velocity_curve.velocity(t)).cwiseAbs().maxCoeff(), 1e-12 * scaleOf(a));
-            EXPECT_LT((j - jerk_curve.position(t)).cwiseAbs().maxCoeff(), 1e-12 * scaleOf(j));
+                      1e-12 * scale_of(a));
+            EXPECT_LT((a - velocity_curve.velocity(t)).cwiseAbs().maxCoeff(), 1e-12 * scale_of(a));
+            EXPECT_LT((j - jerk_curve.position(t)).cwiseAbs().maxCoeff(), 1e-12 * scale_of(j));
         }
     }
 }
 
 TEST(BezierCurve, HodographControlPointsHaveTimeScaling) {
     const int n = 5;
-    const BezierCurve3 curve = makeCurve(n, 7u);
-    const auto& c = curve.controlPoints();
-    const BezierCurve3 velocity_curve = curve.velocityCurve();
-    const BezierCurve3 acceleration_curve = curve.accelerationCurve();
-    const auto& v = velocity_curve.controlPoints();
-    const auto& a = acceleration_curve.controlPoints();
+    const BezierCurve3 curve = make_curve(n, 7u);
+    const auto& c = curve.control_points();
+    const BezierCurve3 velocity_curve = curve.velocity_curve();
+    const BezierCurve3 acceleration_curve = curve.acceleration_curve();
+    const auto& v = velocity_curve.control_points();
+    const auto& a = acceleration_curve.control_points();
     ASSERT_EQ(v.rows(), n);
     ASSERT_EQ(a.rows(), n - 1);
     for (int i = 0; i < n; ++i) {
@@ -182,9 +182,9 @@ TEST(BezierCurve, ExtrapolationMatchesCurveOnExtendedSpan) {
     // that curve must agree with the original everywhere, including past both spans.
     const double extension = 2.7;
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
-        const BezierCurve3 curve = makeCurve(n, 500u + static_cast<unsigned>(n));
+        const BezierCurve3 curve = make_curve(n, 500u + static_cast<unsigned>(n));
         BezierCurve3::ControlPoints extended_points;
-        deCasteljau(curve.controlPoints(), extension, &extended_points);
+        de_casteljau(curve.control_points(), extension, &extended_points);
         BezierCurve3 extended;
         ASSERT_EQ(
             BezierCurve3::create(kStartTime, extension * kDuration, extended_points, &extended),
@@ -193,7 +193,7 @@ TEST(BezierCurve, ExtrapolationMatchesCurveOnExtendedSpan) {
             for (int k = 0; k <= 2; ++k) {
                 const Eigen::Vector3d expected = curve.derivative(t, k);
                 EXPECT_LT((extended.derivative(t, k) - expected).cwiseAbs().maxCoeff(),
-                          1e-11 * scaleOf(expected) * std::pow(extension, n))
+                          1e-11 * scale_of(expected) * std::pow(extension, n))
                     << "n=" << n << " t=" << t << " k=" << k;
             }
         }
@@ -202,10 +202,10 @@ TEST(BezierCurve, ExtrapolationMatchesCurveOnExtendedSpan) {
 
 TEST(BezierCurve, OneDimensionalMatchesEachAxis) {
     const int n = 6;
-    const BezierCurve3 curve = makeCurve(n, 11u);
+    const BezierCurve3 curve = make_curve(n, 11u);
     for (int d = 0; d < 3; ++d) {
         BezierCurve1 axis;
-        ASSERT_EQ(BezierCurve1::create(kStartTime, kDuration, curve.controlPoints().col(d), &axis),
+        ASSERT_EQ(BezierCurve1::create(kStartTime, kDuration, curve.control_points().col(d), &axis),
                   MathStatus::kOk);
         for (double t : kTimes) {
             for (int k = 0; k <= 3; ++k) {
@@ -219,11 +219,11 @@ TEST(BezierCurve, OneDimensionalMatchesEachAxis) {
 }
 
 TEST(BezierCurve, InvalidInputsRejectedAndOutputUntouched) {
-    const BezierCurve3 original = makeCurve(2, 13u);
+    const BezierCurve3 original = make_curve(2, 13u);
     BezierCurve3 curve = original;
     const auto check_untouched = [&]() {
         EXPECT_EQ(curve.degree(), 2);
-        EXPECT_EQ(curve.controlPoints(), original.controlPoints());
+        EXPECT_EQ(curve.control_points(), original.control_points());
         EXPECT_EQ(curve.duration(), kDuration);
     };
     const Eigen::Matrix<double, 9, 3> too_many = Eigen::Matrix<double, 9, 3>::Ones();
@@ -249,8 +249,8 @@ TEST(BezierCurve, InvalidInputsRejectedAndOutputUntouched) {
     EXPECT_TRUE(original.position(kNaN).array().isNaN().all());
     EXPECT_TRUE(original.derivative(1.0, -1).array().isNaN().all());
     EXPECT_EQ(original.derivative(1.0, 3), Eigen::Vector3d::Zero());
-    EXPECT_EQ(original.derivativeCurve(-1, &curve), MathStatus::kInvalidDerivativeOrder);
-    EXPECT_EQ(original.derivativeCurve(1, nullptr), MathStatus::kNullOutput);
+    EXPECT_EQ(original.derivative_curve(-1, &curve), MathStatus::kInvalidDerivativeOrder);
+    EXPECT_EQ(original.derivative_curve(1, nullptr), MathStatus::kNullOutput);
     check_untouched();
 }
 

@@ -64,7 +64,7 @@ struct GaussLegendre20 {
 
     // integral_a^b row(t)^T row(t) dt for a row-valued function.
     template <typename RowFunction>
-    BoundedMatrix outerProductIntegral(double a, double b, int size, RowFunction row_at) const {
+    BoundedMatrix outer_product_integral(double a, double b, int size, RowFunction row_at) const {
         BoundedMatrix result = BoundedMatrix::Zero(size, size);
         const double half = 0.5 * (b - a);
         const double mid = 0.5 * (a + b);
@@ -113,24 +113,24 @@ const Interval kMonomialIntervals[] = {
     {-3.2, -2.9, "far"},    {0.0, 2.5, "horizon"},
 };
 
-double maxAbs(const BoundedMatrix& m) { return m.cwiseAbs().maxCoeff(); }
+double max_abs(const BoundedMatrix& m) { return m.cwiseAbs().maxCoeff(); }
 
-void expectMatrixNear(const BoundedMatrix& actual, const BoundedMatrix& reference,
-                      const char* context, int n, int k) {
+void expect_matrix_near(const BoundedMatrix& actual, const BoundedMatrix& reference,
+                        const char* context, int n, int k) {
     ASSERT_EQ(actual.rows(), reference.rows());
     ASSERT_EQ(actual.cols(), reference.cols());
-    const double scale = maxAbs(reference);
+    const double scale = max_abs(reference);
     if (scale == 0.0) {
-        EXPECT_EQ(maxAbs(actual), 0.0) << context << " n=" << n << " k=" << k;
+        EXPECT_EQ(max_abs(actual), 0.0) << context << " n=" << n << " k=" << k;
         return;
     }
-    EXPECT_LE(maxAbs(actual - reference), kRelativeTolerance * scale)
+    EXPECT_LE(max_abs(actual - reference), kRelativeTolerance * scale)
         << context << " n=" << n << " k=" << k;
 }
 
-void expectSymmetricPositiveSemidefinite(const BoundedMatrix& gram) {
-    EXPECT_EQ(maxAbs(gram - gram.transpose()), 0.0);
-    const double scale = maxAbs(gram);
+void expect_symmetric_positive_semidefinite(const BoundedMatrix& gram) {
+    EXPECT_EQ(max_abs(gram - gram.transpose()), 0.0);
+    const double scale = max_abs(gram);
     if (scale == 0.0) {
         return;
     }
@@ -153,19 +153,19 @@ TEST(BezierGram, MatchesQuadratureOnAllIntervals) {
                 BoundedMatrix gram;
                 {
                     NoMallocScope no_malloc;
-                    ASSERT_EQ(bezierGramMatrix(n, kStartTime, kDuration, interval.begin,
-                                               interval.end, k, &gram),
+                    ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, interval.begin,
+                                                 interval.end, k, &gram),
                               MathStatus::kOk);
                 }
-                const BoundedMatrix reference = quadrature().outerProductIntegral(
+                const BoundedMatrix reference = quadrature().outer_product_integral(
                     interval.begin, interval.end, n + 1, [n, k](double t) {
                         BasisRow row;
-                        EXPECT_EQ(bezierBasisRow(n, kStartTime, kDuration, t, k, &row),
+                        EXPECT_EQ(bezier_basis_row(n, kStartTime, kDuration, t, k, &row),
                                   MathStatus::kOk);
                         return row;
                     });
-                expectMatrixNear(gram, reference, interval.name, n, k);
-                expectSymmetricPositiveSemidefinite(gram);
+                expect_matrix_near(gram, reference, interval.name, n, k);
+                expect_symmetric_positive_semidefinite(gram);
             }
         }
     }
@@ -184,8 +184,8 @@ TEST(BezierGram, QuadraticFormIsIntegralOfSquaredDerivative) {
         for (const Interval& interval : kBezierIntervals) {
             for (int k = 0; k <= 3; ++k) {
                 BoundedMatrix gram;
-                ASSERT_EQ(bezierGramMatrix(n, kStartTime, kDuration, interval.begin, interval.end,
-                                           k, &gram),
+                ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, interval.begin, interval.end,
+                                             k, &gram),
                           MathStatus::kOk);
                 const double form = control.dot(gram * control);
                 const double integral =
@@ -195,9 +195,9 @@ TEST(BezierGram, QuadraticFormIsIntegralOfSquaredDerivative) {
                     });
                 // Tolerance relative to |c|^2 |Q|: the scale of the terms being summed.
                 EXPECT_NEAR(form, integral,
-                            kRelativeTolerance * (control.squaredNorm() * maxAbs(gram) + 1e-300))
+                            kRelativeTolerance * (control.squaredNorm() * max_abs(gram) + 1e-300))
                     << interval.name << " n=" << n << " k=" << k;
-                EXPECT_GE(form, -1e-12 * control.squaredNorm() * maxAbs(gram));
+                EXPECT_GE(form, -1e-12 * control.squaredNorm() * max_abs(gram));
             }
         }
     }
@@ -207,22 +207,23 @@ TEST(BezierGram, MatchesClosedFormsOnSpan) {
     // integral_0^1 b_n^i b_n^j ds = C(n,i) C(n,j) / ((2n+1) C(2n, i+j)).
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         BoundedMatrix gram;
-        ASSERT_EQ(bezierGramMatrix(n, kStartTime, kDuration, kStartTime, kStartTime + kDuration, 0,
-                                   &gram),
+        ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, kStartTime, kStartTime + kDuration,
+                                     0, &gram),
                   MathStatus::kOk);
         BoundedMatrix expected(n + 1, n + 1);
         for (int i = 0; i <= n; ++i) {
             for (int j = 0; j <= n; ++j) {
-                expected(i, j) = kDuration * binomialCoefficient(n, i) * binomialCoefficient(n, j) /
-                                 ((2.0 * n + 1.0) * binomialCoefficient(2 * n, i + j));
+                expected(i, j) = kDuration * binomial_coefficient(n, i) *
+                                 binomial_coefficient(n, j) /
+                                 ((2.0 * n + 1.0) * binomial_coefficient(2 * n, i + j));
             }
         }
-        expectMatrixNear(gram, expected, "closed form Q0", n, 0);
+        expect_matrix_near(gram, expected, "closed form Q0", n, 0);
     }
     // Linear curve: velocity (c1 - c0)/T is constant, so Q1 = (b - a)/T^2 [[1, -1], [-1, 1]]
     // on any interval, including one well past the span.
     BoundedMatrix gram;
-    ASSERT_EQ(bezierGramMatrix(1, kStartTime, kDuration, 5.0, 8.5, 1, &gram), MathStatus::kOk);
+    ASSERT_EQ(bezier_gram_matrix(1, kStartTime, kDuration, 5.0, 8.5, 1, &gram), MathStatus::kOk);
     const double value = 3.5 / (kDuration * kDuration);
     EXPECT_NEAR(gram(0, 0), value, 1e-14 * value);
     EXPECT_NEAR(gram(0, 1), -value, 1e-14 * value);
@@ -238,10 +239,13 @@ TEST(BezierGram, AdditiveOverAdjacentIntervals) {
             BoundedMatrix whole;
             BoundedMatrix left;
             BoundedMatrix right;
-            ASSERT_EQ(bezierGramMatrix(n, kStartTime, kDuration, a, c, k, &whole), MathStatus::kOk);
-            ASSERT_EQ(bezierGramMatrix(n, kStartTime, kDuration, a, b, k, &left), MathStatus::kOk);
-            ASSERT_EQ(bezierGramMatrix(n, kStartTime, kDuration, b, c, k, &right), MathStatus::kOk);
-            expectMatrixNear(left + right, whole, "additivity", n, k);
+            ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, a, c, k, &whole),
+                      MathStatus::kOk);
+            ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, a, b, k, &left),
+                      MathStatus::kOk);
+            ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, b, c, k, &right),
+                      MathStatus::kOk);
+            expect_matrix_near(left + right, whole, "additivity", n, k);
         }
     }
 }
@@ -257,10 +261,10 @@ TEST(BezierGram, LowDegreePolynomialsAreInNullSpace) {
         }
         for (int k = 1; k <= 3; ++k) {
             BoundedMatrix gram;
-            ASSERT_EQ(bezierGramMatrix(n, kStartTime, kDuration, kStartTime,
-                                       kStartTime + kDuration + 2.5, k, &gram),
+            ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, kStartTime,
+                                         kStartTime + kDuration + 2.5, k, &gram),
                       MathStatus::kOk);
-            const double tolerance = 1e-12 * maxAbs(gram) * (n + 1) * 2.5;
+            const double tolerance = 1e-12 * max_abs(gram) * (n + 1) * 2.5;
             EXPECT_LE((gram * constant).cwiseAbs().maxCoeff(), tolerance) << n << " " << k;
             if (k >= 2) {
                 EXPECT_LE((gram * linear).cwiseAbs().maxCoeff(), tolerance) << n << " " << k;
@@ -271,28 +275,28 @@ TEST(BezierGram, LowDegreePolynomialsAreInNullSpace) {
 
 TEST(BezierGram, DegenerateAndInvalidInputs) {
     BoundedMatrix gram;
-    ASSERT_EQ(bezierGramMatrix(4, 0.0, 1.0, 0.5, 0.5, 1, &gram), MathStatus::kOk);
+    ASSERT_EQ(bezier_gram_matrix(4, 0.0, 1.0, 0.5, 0.5, 1, &gram), MathStatus::kOk);
     EXPECT_EQ(gram.rows(), 5);
-    EXPECT_EQ(maxAbs(gram), 0.0);
-    ASSERT_EQ(bezierGramMatrix(2, 0.0, 1.0, 0.0, 1.0, 3, &gram), MathStatus::kOk);
+    EXPECT_EQ(max_abs(gram), 0.0);
+    ASSERT_EQ(bezier_gram_matrix(2, 0.0, 1.0, 0.0, 1.0, 3, &gram), MathStatus::kOk);
     EXPECT_EQ(gram.rows(), 3);
-    EXPECT_EQ(maxAbs(gram), 0.0);
-    ASSERT_EQ(bezierGramMatrix(0, 0.0, 1.0, 0.0, 2.0, 0, &gram), MathStatus::kOk);
+    EXPECT_EQ(max_abs(gram), 0.0);
+    ASSERT_EQ(bezier_gram_matrix(0, 0.0, 1.0, 0.0, 2.0, 0, &gram), MathStatus::kOk);
     EXPECT_DOUBLE_EQ(gram(0, 0), 2.0);
 
     gram = BoundedMatrix::Constant(2, 2, 42.0);
-    EXPECT_EQ(bezierGramMatrix(8, 0.0, 1.0, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDegree);
-    EXPECT_EQ(bezierGramMatrix(-1, 0.0, 1.0, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDegree);
-    EXPECT_EQ(bezierGramMatrix(3, 0.0, 0.0, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierGramMatrix(3, 0.0, -2.0, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierGramMatrix(3, 0.0, kNaN, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDuration);
-    EXPECT_EQ(bezierGramMatrix(3, kNaN, 1.0, 0.0, 1.0, 0, &gram), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(bezierGramMatrix(3, 0.0, 1.0, kNaN, 1.0, 0, &gram), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(bezierGramMatrix(3, 0.0, 1.0, 0.0, kNaN, 0, &gram), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(bezierGramMatrix(3, 0.0, 1.0, 1.0, 0.0, 0, &gram), MathStatus::kInvalidInterval);
-    EXPECT_EQ(bezierGramMatrix(3, 0.0, 1.0, 0.0, 1.0, -1, &gram),
+    EXPECT_EQ(bezier_gram_matrix(8, 0.0, 1.0, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDegree);
+    EXPECT_EQ(bezier_gram_matrix(-1, 0.0, 1.0, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDegree);
+    EXPECT_EQ(bezier_gram_matrix(3, 0.0, 0.0, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_gram_matrix(3, 0.0, -2.0, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_gram_matrix(3, 0.0, kNaN, 0.0, 1.0, 0, &gram), MathStatus::kInvalidDuration);
+    EXPECT_EQ(bezier_gram_matrix(3, kNaN, 1.0, 0.0, 1.0, 0, &gram), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(bezier_gram_matrix(3, 0.0, 1.0, kNaN, 1.0, 0, &gram), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(bezier_gram_matrix(3, 0.0, 1.0, 0.0, kNaN, 0, &gram), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(bezier_gram_matrix(3, 0.0, 1.0, 1.0, 0.0, 0, &gram), MathStatus::kInvalidInterval);
+    EXPECT_EQ(bezier_gram_matrix(3, 0.0, 1.0, 0.0, 1.0, -1, &gram),
               MathStatus::kInvalidDerivativeOrder);
-    EXPECT_EQ(bezierGramMatrix(3, 0.0, 1.0, 0.0, 1.0, 0, nullptr), MathStatus::kNullOutput);
+    EXPECT_EQ(bezier_gram_matrix(3, 0.0, 1.0, 0.0, 1.0, 0, nullptr), MathStatus::kNullOutput);
     EXPECT_EQ(gram.rows(), 2);
     EXPECT_EQ(gram(0, 0), 42.0);
 }
@@ -304,19 +308,19 @@ TEST(MonomialRow, MatchesDirectFormulaAndDifferences) {
         for (double t : {-2.0, -0.7, 0.0, 0.4, 2.5}) {
             for (int k = 0; k <= 3; ++k) {
                 BasisRow row;
-                ASSERT_EQ(monomialBasisRow(n, reference, t, k, &row), MathStatus::kOk);
+                ASSERT_EQ(monomial_basis_row(n, reference, t, k, &row), MathStatus::kOk);
                 ASSERT_EQ(row.size(), n + 1);
                 for (int j = 0; j <= n; ++j) {
                     const double expected =
-                        (j >= k) ? fallingFactorial(j, k) * std::pow(t - reference, j - k) : 0.0;
+                        (j >= k) ? falling_factorial(j, k) * std::pow(t - reference, j - k) : 0.0;
                     EXPECT_NEAR(row(j), expected, 1e-13 * (1.0 + std::abs(expected)));
                 }
                 if (k >= 1) {
                     BasisRow forward;
                     BasisRow backward;
-                    ASSERT_EQ(monomialBasisRow(n, reference, t + kStep, k - 1, &forward),
+                    ASSERT_EQ(monomial_basis_row(n, reference, t + kStep, k - 1, &forward),
                               MathStatus::kOk);
-                    ASSERT_EQ(monomialBasisRow(n, reference, t - kStep, k - 1, &backward),
+                    ASSERT_EQ(monomial_basis_row(n, reference, t - kStep, k - 1, &backward),
                               MathStatus::kOk);
                     const BasisRow difference = (forward - backward) / (2.0 * kStep);
                     EXPECT_LE((row - difference).cwiseAbs().maxCoeff(),
@@ -335,19 +339,19 @@ TEST(MonomialGram, MatchesQuadratureOnAllIntervals) {
                     BoundedMatrix gram;
                     {
                         NoMallocScope no_malloc;
-                        ASSERT_EQ(monomialGramMatrix(n, reference_time, interval.begin,
-                                                     interval.end, k, &gram),
+                        ASSERT_EQ(monomial_gram_matrix(n, reference_time, interval.begin,
+                                                       interval.end, k, &gram),
                                   MathStatus::kOk);
                     }
-                    const BoundedMatrix reference = quadrature().outerProductIntegral(
+                    const BoundedMatrix reference = quadrature().outer_product_integral(
                         interval.begin, interval.end, n + 1, [n, k, reference_time](double t) {
                             BasisRow row;
-                            EXPECT_EQ(monomialBasisRow(n, reference_time, t, k, &row),
+                            EXPECT_EQ(monomial_basis_row(n, reference_time, t, k, &row),
                                       MathStatus::kOk);
                             return row;
                         });
-                    expectMatrixNear(gram, reference, interval.name, n, k);
-                    expectSymmetricPositiveSemidefinite(gram);
+                    expect_matrix_near(gram, reference, interval.name, n, k);
+                    expect_symmetric_positive_semidefinite(gram);
                 }
             }
         }
@@ -360,7 +364,7 @@ TEST(MonomialGram, MatchesClosedFormForValues) {
     const double b = 0.0;
     const int n = kMaxPolynomialDegree;
     BoundedMatrix gram;
-    ASSERT_EQ(monomialGramMatrix(n, 0.0, a, b, 0, &gram), MathStatus::kOk);
+    ASSERT_EQ(monomial_gram_matrix(n, 0.0, a, b, 0, &gram), MathStatus::kOk);
     BoundedMatrix expected(n + 1, n + 1);
     for (int i = 0; i <= n; ++i) {
         for (int j = 0; j <= n; ++j) {
@@ -368,34 +372,34 @@ TEST(MonomialGram, MatchesClosedFormForValues) {
             expected(i, j) = (std::pow(b, p) - std::pow(a, p)) / p;
         }
     }
-    expectMatrixNear(gram, expected, "monomial closed form", n, 0);
+    expect_matrix_near(gram, expected, "monomial closed form", n, 0);
 }
 
 TEST(MonomialGram, DegenerateAndInvalidInputs) {
     BoundedMatrix gram;
-    ASSERT_EQ(monomialGramMatrix(3, 0.0, -1.0, -1.0, 2, &gram), MathStatus::kOk);
-    EXPECT_EQ(maxAbs(gram), 0.0);
-    ASSERT_EQ(monomialGramMatrix(1, 0.0, -1.0, 0.0, 2, &gram), MathStatus::kOk);
+    ASSERT_EQ(monomial_gram_matrix(3, 0.0, -1.0, -1.0, 2, &gram), MathStatus::kOk);
+    EXPECT_EQ(max_abs(gram), 0.0);
+    ASSERT_EQ(monomial_gram_matrix(1, 0.0, -1.0, 0.0, 2, &gram), MathStatus::kOk);
     EXPECT_EQ(gram.rows(), 2);
-    EXPECT_EQ(maxAbs(gram), 0.0);
+    EXPECT_EQ(max_abs(gram), 0.0);
 
     gram = BoundedMatrix::Constant(2, 2, 42.0);
-    EXPECT_EQ(monomialGramMatrix(8, 0.0, -1.0, 0.0, 0, &gram), MathStatus::kInvalidDegree);
-    EXPECT_EQ(monomialGramMatrix(-1, 0.0, -1.0, 0.0, 0, &gram), MathStatus::kInvalidDegree);
-    EXPECT_EQ(monomialGramMatrix(3, kNaN, -1.0, 0.0, 0, &gram), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(monomialGramMatrix(3, 0.0, kNaN, 0.0, 0, &gram), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(monomialGramMatrix(3, 0.0, 0.0, -1.0, 0, &gram), MathStatus::kInvalidInterval);
-    EXPECT_EQ(monomialGramMatrix(3, 0.0, -1.0, 0.0, -1, &gram),
+    EXPECT_EQ(monomial_gram_matrix(8, 0.0, -1.0, 0.0, 0, &gram), MathStatus::kInvalidDegree);
+    EXPECT_EQ(monomial_gram_matrix(-1, 0.0, -1.0, 0.0, 0, &gram), MathStatus::kInvalidDegree);
+    EXPECT_EQ(monomial_gram_matrix(3, kNaN, -1.0, 0.0, 0, &gram), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(monomial_gram_matrix(3, 0.0, kNaN, 0.0, 0, &gram), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(monomial_gram_matrix(3, 0.0, 0.0, -1.0, 0, &gram), MathStatus::kInvalidInterval);
+    EXPECT_EQ(monomial_gram_matrix(3, 0.0, -1.0, 0.0, -1, &gram),
               MathStatus::kInvalidDerivativeOrder);
-    EXPECT_EQ(monomialGramMatrix(3, 0.0, -1.0, 0.0, 0, nullptr), MathStatus::kNullOutput);
+    EXPECT_EQ(monomial_gram_matrix(3, 0.0, -1.0, 0.0, 0, nullptr), MathStatus::kNullOutput);
     EXPECT_EQ(gram(0, 0), 42.0);
 
     BasisRow row = BasisRow::Constant(2, 42.0);
-    EXPECT_EQ(monomialBasisRow(8, 0.0, 0.0, 0, &row), MathStatus::kInvalidDegree);
-    EXPECT_EQ(monomialBasisRow(3, 0.0, kNaN, 0, &row), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(monomialBasisRow(3, kNaN, 0.0, 0, &row), MathStatus::kNonFiniteInput);
-    EXPECT_EQ(monomialBasisRow(3, 0.0, 0.0, -1, &row), MathStatus::kInvalidDerivativeOrder);
-    EXPECT_EQ(monomialBasisRow(3, 0.0, 0.0, 0, nullptr), MathStatus::kNullOutput);
+    EXPECT_EQ(monomial_basis_row(8, 0.0, 0.0, 0, &row), MathStatus::kInvalidDegree);
+    EXPECT_EQ(monomial_basis_row(3, 0.0, kNaN, 0, &row), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(monomial_basis_row(3, kNaN, 0.0, 0, &row), MathStatus::kNonFiniteInput);
+    EXPECT_EQ(monomial_basis_row(3, 0.0, 0.0, -1, &row), MathStatus::kInvalidDerivativeOrder);
+    EXPECT_EQ(monomial_basis_row(3, 0.0, 0.0, 0, nullptr), MathStatus::kNullOutput);
     EXPECT_EQ(row(0), 42.0);
 }
 
