@@ -2,7 +2,8 @@
 # standard library freely; none of it flies inside core/.
 find_package(nlohmann_json 3.10 REQUIRED)
 
-file(GLOB platform_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp")
+file(GLOB platform_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp")
 add_library(kestrel_platform STATIC ${platform_sources})
 target_include_directories(kestrel_platform PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(kestrel_platform PUBLIC kestrel_core kestrel_hal)

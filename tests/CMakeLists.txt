@@ -16,7 +16,7 @@ function(kestrel_test_area area)
   endif()
   set(target kestrel_test_${area})
   add_executable(${target} ${sources} $<TARGET_OBJECTS:kestrel_alloc_guard>)
-  target_link_libraries(${target} PRIVATE kestrel_core kestrel_hal kestrel_alloc_guard
+  target_link_libraries(${target} PRIVATE kestrel_core kestrel_hal kestrel_platform kestrel_alloc_guard
                         GTest::gtest GTest::gtest_main ${ARGN})
   target_compile_definitions(${target} PRIVATE
     KESTREL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -30,7 +30,7 @@ function(kestrel_test_area area)
     TEST_FILTER "*Slow*" PROPERTIES LABELS "${area};slow")
 endfunction()
 
-foreach(area base math qp predict)
+foreach(area base math qp predict sim map search corridor traj backend)
   kestrel_test_area(${area})
 endforeach()
 

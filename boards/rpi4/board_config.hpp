@@ -11,14 +11,18 @@ inline constexpr const char* kName = "rpi4";
 inline constexpr const char* kArch = "armhf";
 
 // Capacities.
-inline constexpr std::size_t kObservationQueue = 40;   // target observations kept for prediction
-inline constexpr std::size_t kMapVoxels = 1048576;     // rolling occupancy map cells
-inline constexpr std::size_t kSearchNodePool = 16384;  // hybrid A* nodes per search
-inline constexpr std::size_t kOpenList = 4096;         // hybrid A* open-list entries
-inline constexpr std::size_t kCorridorCubes = 32;      // cubes in one flight corridor
-inline constexpr std::size_t kTrajectoryPieces = 16;   // pieces of one optimized trajectory
-inline constexpr std::size_t kLbfgsDimension = 64;     // decision variables of the back-end
-inline constexpr std::size_t kLbfgsHistory = 5;        // L-BFGS correction pairs
+inline constexpr std::size_t kObservationQueue = 40;  // target observations kept for prediction
+// Rolling occupancy map: cells along x and y (the window rolls with the vehicle) and along z
+// (a fixed band from the ground to the ceiling); at 0.1 m that is 12.8 x 12.8 x 3.2 m.
+inline constexpr std::size_t kMapCellsXY = 128;
+inline constexpr std::size_t kMapCellsZ = 32;
+inline constexpr std::size_t kMapRaysPerFrame = 20000;  // ray budget of one depth frame
+inline constexpr std::size_t kSearchNodePool = 8000;    // hybrid A* nodes per search
+inline constexpr std::size_t kOpenList = 8000;          // hybrid A* open-list entries
+inline constexpr std::size_t kCorridorCubes = 32;       // cubes in one flight corridor
+inline constexpr std::size_t kTrajectoryPieces = 16;    // pieces of one optimized trajectory
+inline constexpr std::size_t kLbfgsDimension = 64;      // decision variables of the back-end
+inline constexpr std::size_t kLbfgsHistory = 8;         // L-BFGS correction pairs
 
 // Task rates in Hz (the scheduler's table).
 inline constexpr std::uint32_t kLinkHz = 200;

@@ -11,14 +11,18 @@ inline constexpr const char* kName = "sitl_x86_64";
 inline constexpr const char* kArch = "x86_64";
 
 // Capacities.
-inline constexpr std::size_t kObservationQueue = 60;   // target observations kept for prediction
-inline constexpr std::size_t kMapVoxels = 4194304;     // rolling occupancy map cells
-inline constexpr std::size_t kSearchNodePool = 65536;  // hybrid A* nodes per search
-inline constexpr std::size_t kOpenList = 16384;        // hybrid A* open-list entries
-inline constexpr std::size_t kCorridorCubes = 64;      // cubes in one flight corridor
-inline constexpr std::size_t kTrajectoryPieces = 32;   // pieces of one optimized trajectory
-inline constexpr std::size_t kLbfgsDimension = 128;    // decision variables of the back-end
-inline constexpr std::size_t kLbfgsHistory = 8;        // L-BFGS correction pairs
+inline constexpr std::size_t kObservationQueue = 60;  // target observations kept for prediction
+// Rolling occupancy map: cells along x and y (the window rolls with the vehicle) and along z
+// (a fixed band from the ground to the ceiling); at 0.1 m that is 25.6 x 25.6 x 3.2 m.
+inline constexpr std::size_t kMapCellsXY = 256;
+inline constexpr std::size_t kMapCellsZ = 32;
+inline constexpr std::size_t kMapRaysPerFrame = 80000;  // ray budget of one depth frame
+inline constexpr std::size_t kSearchNodePool = 20000;   // hybrid A* nodes per search
+inline constexpr std::size_t kOpenList = 20000;         // hybrid A* open-list entries
+inline constexpr std::size_t kCorridorCubes = 64;       // cubes in one flight corridor
+inline constexpr std::size_t kTrajectoryPieces = 32;    // pieces of one optimized trajectory
+inline constexpr std::size_t kLbfgsDimension = 128;     // decision variables of the back-end
+inline constexpr std::size_t kLbfgsHistory = 16;         // L-BFGS correction pairs
 
 // Task rates in Hz (the scheduler's table).
 inline constexpr std::uint32_t kLinkHz = 200;

@@ -10,6 +10,10 @@ using kestrel::bench::Suite;
 
 const Suite kSuites[] = {
     {"base", "fixed-capacity containers and the random generator", kestrel::bench::run_base_suite},
+    {"predict", "target motion prediction, paper Table I (--quick: 3 missions)",
+     kestrel::bench::run_predict_suite},
+    {"predict_tune", "how the bezier variant was tuned (seeds disjoint from predict's)",
+     kestrel::bench::run_predict_tune_suite},
 };
 
 int usage() {

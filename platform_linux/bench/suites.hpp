@@ -24,5 +24,7 @@ struct Suite {
 };
 
 int run_base_suite(const SuiteArgs& args, nlohmann::json& rows);
+int run_predict_suite(const SuiteArgs& args, nlohmann::json& rows);
+int run_predict_tune_suite(const SuiteArgs& args, nlohmann::json& rows);
 
 }  // namespace kestrel::bench

@@ -20,7 +20,9 @@ void print_board_footprint(std::ostream& out) {
     out << "board " << b::kName << " (" << b::kArch << ", " << b::kCpuClass << ")\n";
     out << "capacities:\n";
     row(out, "observation queue", b::kObservationQueue, "observations");
-    row(out, "map voxels", b::kMapVoxels, "cells");
+    row(out, "map cells x/y", b::kMapCellsXY, "cells");
+    row(out, "map cells z", b::kMapCellsZ, "cells");
+    row(out, "map rays per frame", b::kMapRaysPerFrame, "rays");
     row(out, "search node pool", b::kSearchNodePool, "nodes");
     row(out, "search open list", b::kOpenList, "entries");
     row(out, "corridor cubes", b::kCorridorCubes, "cubes");
