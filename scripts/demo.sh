@@ -11,11 +11,7 @@ echo
 echo "== kestrel_info: the board this build is for, its footprint and parameters"
 build/host/bin/kestrel_info
 echo
-if build/host/bin/kestrel_bench 2>&1 | grep -q '^  predict '; then
-  echo "== kestrel_bench predict --quick: target motion prediction vs. the paper's Table I"
-  echo "   (the closed-loop simulator is not built yet; this is the end-to-end piece that exists)"
-  build/host/bin/kestrel_bench predict --quick
-else
-  echo "== kestrel_bench base: container costs (prediction and the simulator are not built yet)"
-  build/host/bin/kestrel_bench base
-fi
+echo "== kestrel_bench predict --quick: target motion prediction, the paper's Table I protocol"
+echo "   (the closed-loop simulator is not built yet; this is the largest end-to-end piece that exists;"
+echo "    the full table is 'build/host/bin/kestrel_bench predict', see docs/benchmarks.md)"
+build/host/bin/kestrel_bench predict --quick

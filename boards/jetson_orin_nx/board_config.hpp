@@ -22,7 +22,7 @@ inline constexpr std::size_t kOpenList = 20000;         // hybrid A* open-list e
 inline constexpr std::size_t kCorridorCubes = 64;       // cubes in one flight corridor
 inline constexpr std::size_t kTrajectoryPieces = 32;    // pieces of one optimized trajectory
 inline constexpr std::size_t kLbfgsDimension = 128;     // decision variables of the back-end
-inline constexpr std::size_t kLbfgsHistory = 16;         // L-BFGS correction pairs
+inline constexpr std::size_t kLbfgsHistory = 16;        // L-BFGS correction pairs
 
 // Task rates in Hz (the scheduler's table).
 inline constexpr std::uint32_t kLinkHz = 200;

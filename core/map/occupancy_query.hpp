@@ -10,7 +10,7 @@
 namespace kestrel::map {
 
 class OccupancyQuery {
-public:
+  public:
     // Cell size in metres; planners step at most this far between collision checks.
     virtual double resolution() const = 0;
     // The region the map describes; everything outside it is not free.
@@ -20,7 +20,7 @@ public:
     // True when every point of `box` is free in the sense of is_free().
     virtual bool is_box_free(const Eigen::AlignedBox3d& box) const = 0;
 
-protected:
+  protected:
     ~OccupancyQuery() = default;
 };
 

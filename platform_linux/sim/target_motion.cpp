@@ -9,7 +9,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // How quickly the walker takes up a new wanted velocity (before the acceleration clip).
 constexpr double kResponseTime = 0.25;
-}
+}  // namespace
 
 TargetMotion::TargetMotion(const TargetMotionConfig& config, std::uint64_t seed,
                            const Eigen::Vector3d& start)

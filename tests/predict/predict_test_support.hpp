@@ -1,10 +1,13 @@
 // Helpers for the prediction tests: synthetic observation streams.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <functional>
 #include <vector>
 
+#include "base/static_vector.hpp"
 #include "predict/observation.hpp"
 
 namespace kestrel::predict::test {
@@ -26,6 +29,16 @@ inline std::vector<TargetObservation> sample_path(
         out.push_back(at(t, path(t)));
     }
     return out;
+}
+
+using Window = StaticVector<TargetObservation, 64>;
+
+inline Window window_of(const std::vector<TargetObservation>& obs) {
+    Window w;
+    for (const auto& o : obs) {
+        if (!w.push_back(o)) ADD_FAILURE() << "test window holds at most " << w.capacity();
+    }
+    return w;
 }
 
 }  // namespace kestrel::predict::test

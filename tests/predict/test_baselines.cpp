@@ -14,13 +14,8 @@ namespace kestrel::predict {
 namespace {
 
 using test::sample_path;
-using Window = StaticVector<TargetObservation, 64>;
-
-Window window_of(const std::vector<TargetObservation>& obs) {
-    Window w;
-    for (const auto& o : obs) EXPECT_TRUE(w.push_back(o));
-    return w;
-}
+using test::Window;
+using test::window_of;
 
 TEST(TargetPrediction, EvaluatesPolynomialAndItsDerivatives) {
     TargetPrediction p;

@@ -13,13 +13,8 @@ namespace {
 
 using test::at;
 using test::sample_path;
-using Window = StaticVector<TargetObservation, 64>;
-
-Window window_of(const std::vector<TargetObservation>& obs) {
-    Window w;
-    for (const auto& o : obs) EXPECT_TRUE(w.push_back(o));
-    return w;
-}
+using test::Window;
+using test::window_of;
 
 PredictorConfig paper_config() {
     PredictorConfig c;  // n = 5, L = 30, k_t = 1.2, w_p = 15, horizon 2.5 s, bounds 5 / 5
