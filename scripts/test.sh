@@ -38,8 +38,13 @@ for preset in host host-debug aarch64 armhf; do
     stage "test $preset" run_ctest "$preset"
   fi
 done
-stage "aarch64 binaries are Arm" bash -c \
-  'file build/aarch64/bin/* | tee /dev/stderr | grep -v "ARM aarch64" | grep -q . && exit 1 || exit 0'
+arm_binaries() {
+  local listing
+  listing=$(file build/aarch64/bin/*) || return 1
+  echo "$listing"
+  ! grep -v "ARM aarch64" <<<"$listing" | grep -q .
+}
+stage "aarch64 binaries are Arm" arm_binaries
 
 echo
 echo "=== summary"
