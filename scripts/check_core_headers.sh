@@ -14,10 +14,10 @@ while IFS= read -r -d '' file; do
       status=1
     fi
   done < <(grep -E '^[[:space:]]*#[[:space:]]*include[[:space:]]*<' "$file" || true)
-  # Quoted includes must stay inside core/ or the board directory.
+  # Quoted includes stay inside core/, hal/ (interfaces) or the board directory.
   while IFS= read -r header; do
-    if [[ "$header" == *..* ]]; then
-      echo "core header policy: ${file#"$root"/} includes \"$header\" outside core/" >&2
+    if [[ "$header" == *..* || "$header" == platform_linux/* ]]; then
+      echo "core header policy: ${file#"$root"/} includes \"$header\" (platform code or outside the tree)" >&2
       status=1
     fi
   done < <(grep -E '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' "$file" | sed -E 's/.*"([^"]+)".*/\1/' || true)

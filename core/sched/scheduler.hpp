@@ -1,0 +1,117 @@
+// The fixed-rate static scheduler. One table lists every task with its rate, declared time
+// budget and priority. Each tick runs the tasks that are due, in priority order, admitting a
+// task only while its declared budget fits in what is left of the tick's declared budget (as
+// ArduPilot's scheduler does); a due task that does not fit slips to the next tick and is
+// counted. Admission uses declared budgets, never measured time, so the schedule is the same on
+// every machine and under a simulated clock. Measured times feed the reports only.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "base/status.hpp"
+#include "base/time.hpp"
+#include "hal/clock.hpp"
+
+namespace kestrel::sched {
+
+class Task {
+  public:
+    virtual void run(Timestamp now) = 0;
+
+  protected:
+    ~Task() = default;
+};
+
+struct TaskSpec {
+    const char* name;
+    Task* task;
+    std::uint32_t rate_hz;    // 1 .. tick rate
+    std::uint32_t budget_us;  // declared worst-case execution time
+    std::uint8_t priority;    // lower runs first; ties keep table order
+};
+
+// Lateness histogram buckets, in ticks late: 0, 1, 2-3, 4-7, 8 or more.
+inline constexpr std::size_t kLatenessBuckets = 5;
+
+struct TaskStats {
+    std::uint64_t runs = 0;
+    std::uint64_t slips = 0;            // due but not admitted in a tick (budget did not fit)
+    std::uint64_t overruns = 0;         // measured time above the declared budget
+    std::uint64_t skipped_periods = 0;  // whole periods lost while the task could not run
+    std::int64_t total_us = 0;
+    std::int64_t max_us = 0;
+    std::array<std::uint64_t, kLatenessBuckets> lateness{};  // by ticks between due and run
+    double mean_us() const {
+        return runs ? static_cast<double>(total_us) / static_cast<double>(runs) : 0.0;
+    }
+};
+
+struct TickStats {
+    std::uint64_t ticks = 0;
+    std::uint64_t tick_overruns = 0;  // measured tick time above the tick period
+    std::int64_t max_tick_us = 0;
+};
+
+class SchedulerBase {
+  public:
+    SchedulerBase(const SchedulerBase&) = delete;
+    SchedulerBase& operator=(const SchedulerBase&) = delete;
+
+    // Validates and installs the table. The tick's declared budget defaults to the period.
+    // kInvalidArgument: a null task, a rate of 0 or above the tick rate, a task whose budget
+    // exceeds the tick budget (it could never run), or more tasks than the capacity.
+    Status configure(const TaskSpec* table, std::size_t count, std::uint32_t tick_hz,
+                     std::uint32_t tick_budget_us = 0);
+
+    // Runs one tick at the clock's current time: every due task that fits, in priority order.
+    void tick();
+
+    std::size_t task_count() const { return count_; }
+    const TaskSpec& spec(std::size_t i) const;
+    const TaskStats& stats(std::size_t i) const;
+    const TickStats& tick_stats() const { return tick_stats_; }
+    Duration tick_period() const { return tick_period_; }
+    void reset_stats();
+
+  protected:
+    SchedulerBase(const hal::Clock& clock, TaskSpec* specs, TaskStats* stats, Timestamp* next_due,
+                  std::size_t* order, std::size_t capacity)
+        : clock_(clock),
+          specs_(specs),
+          stats_(stats),
+          next_due_(next_due),
+          order_(order),
+          capacity_(capacity) {}
+    ~SchedulerBase() = default;
+
+  private:
+    const hal::Clock& clock_;
+    TaskSpec* specs_;
+    TaskStats* stats_;
+    Timestamp* next_due_;
+    std::size_t* order_;  // task indices by priority
+    std::size_t capacity_;
+    std::size_t count_ = 0;
+    Duration tick_period_ = Duration::from_ms(5);
+    std::uint32_t tick_budget_us_ = 0;
+    bool started_ = false;
+    TickStats tick_stats_;
+};
+
+template <std::size_t MaxTasks>
+class Scheduler : public SchedulerBase {
+  public:
+    explicit Scheduler(const hal::Clock& clock)
+        : SchedulerBase(clock, specs_.data(), stats_.data(), next_due_.data(), order_.data(),
+                        MaxTasks) {}
+
+  private:
+    std::array<TaskSpec, MaxTasks> specs_{};
+    std::array<TaskStats, MaxTasks> stats_{};
+    std::array<Timestamp, MaxTasks> next_due_{};
+    std::array<std::size_t, MaxTasks> order_{};
+};
+
+}  // namespace kestrel::sched
