@@ -100,13 +100,24 @@ class IVector {
     std::size_t capacity_;
 };
 
+namespace detail {
+// A base of its own so the bytes exist before IVector is handed a pointer to them (bases are
+// constructed in order; members only after every base).
 template <typename T, std::size_t N>
-class StaticVector : public IVector<T> {
+struct StaticVectorBytes {
+    alignas(T) unsigned char bytes[N * sizeof(T)];
+    T* first() { return reinterpret_cast<T*>(bytes); }
+};
+}  // namespace detail
+
+template <typename T, std::size_t N>
+class StaticVector : private detail::StaticVectorBytes<T, N>, public IVector<T> {
     static_assert(N > 0, "StaticVector needs a capacity");
+    using Bytes = detail::StaticVectorBytes<T, N>;
 
   public:
-    StaticVector() : IVector<T>(storage_ptr(), N) {}
-    StaticVector(const StaticVector& other) : IVector<T>(storage_ptr(), N) {
+    StaticVector() : Bytes(), IVector<T>(Bytes::first(), N) {}
+    StaticVector(const StaticVector& other) : Bytes(), IVector<T>(Bytes::first(), N) {
         (void)this->assign(other);
     }
     StaticVector& operator=(const StaticVector& other) {
@@ -114,10 +125,6 @@ class StaticVector : public IVector<T> {
         return *this;
     }
     ~StaticVector() { this->clear(); }
-
-  private:
-    T* storage_ptr() { return std::launder(reinterpret_cast<T*>(storage_)); }
-    alignas(T) unsigned char storage_[N * sizeof(T)];
 };
 
 }  // namespace kestrel

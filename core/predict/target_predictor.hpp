@@ -68,17 +68,24 @@ class TargetPredictorBase {
     int consecutive_outliers_ = 0;
 };
 
+namespace detail {
+// Constructed before TargetPredictorBase, which keeps a reference to it.
+template <std::size_t Capacity>
+struct ObservationStorage {
+    StaticVector<TargetObservation, Capacity> observations;
+};
+}  // namespace detail
+
 // Capacity is the board's observation queue (board::kObservationQueue).
 template <std::size_t Capacity>
-class TargetPredictor : public TargetPredictorBase {
+class TargetPredictor : private detail::ObservationStorage<Capacity>, public TargetPredictorBase {
     static_assert(Capacity >= kMinObservations && Capacity <= kMaxWindow,
                   "observation window capacity out of range");
+    using Storage = detail::ObservationStorage<Capacity>;
 
   public:
-    explicit TargetPredictor(PredictionMethod& method) : TargetPredictorBase(storage_, method) {}
-
-  private:
-    StaticVector<TargetObservation, Capacity> storage_;
+    explicit TargetPredictor(PredictionMethod& method)
+        : Storage(), TargetPredictorBase(Storage::observations, method) {}
 };
 
 }  // namespace kestrel::predict

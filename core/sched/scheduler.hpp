@@ -100,18 +100,26 @@ class SchedulerBase {
     TickStats tick_stats_;
 };
 
+namespace detail {
+// Constructed before SchedulerBase, which is handed pointers into it.
 template <std::size_t MaxTasks>
-class Scheduler : public SchedulerBase {
+struct SchedulerTables {
+    std::array<TaskSpec, MaxTasks> spec_table{};
+    std::array<TaskStats, MaxTasks> stats_table{};
+    std::array<Timestamp, MaxTasks> due_table{};
+    std::array<std::size_t, MaxTasks> order_table{};
+};
+}  // namespace detail
+
+template <std::size_t MaxTasks>
+class Scheduler : private detail::SchedulerTables<MaxTasks>, public SchedulerBase {
+    using Tables = detail::SchedulerTables<MaxTasks>;
+
   public:
     explicit Scheduler(const hal::Clock& clock)
-        : SchedulerBase(clock, specs_.data(), stats_.data(), next_due_.data(), order_.data(),
-                        MaxTasks) {}
-
-  private:
-    std::array<TaskSpec, MaxTasks> specs_{};
-    std::array<TaskStats, MaxTasks> stats_{};
-    std::array<Timestamp, MaxTasks> next_due_{};
-    std::array<std::size_t, MaxTasks> order_{};
+        : Tables(),
+          SchedulerBase(clock, Tables::spec_table.data(), Tables::stats_table.data(),
+                        Tables::due_table.data(), Tables::order_table.data(), MaxTasks) {}
 };
 
 }  // namespace kestrel::sched
