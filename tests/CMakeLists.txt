@@ -30,7 +30,7 @@ function(kestrel_test_area area)
     TEST_FILTER "*Slow*" PROPERTIES LABELS "${area};slow")
 endfunction()
 
-foreach(area base math qp predict sim map search corridor traj backend sched)
+foreach(area base math qp predict sim map search corridor traj backend sched tracker)
   kestrel_test_area(${area})
 endforeach()
 
