@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# core/ is portable flight code: it may include its own headers, Eigen, libccd and a fixed list
-# of freestanding-friendly standard headers. Anything else (OS, threads, I/O, heap containers)
+# core/ and hal/ are portable flight code: they may include their own headers, Eigen, libccd and a
+# fixed list of standard headers that need no OS. Anything else (OS, threads, I/O, heap containers)
 # fails this check, which ctest runs as base.core_header_policy.
 set -euo pipefail
 root="${1:-$(cd "$(dirname "$0")/.." && pwd)}"
@@ -25,8 +25,8 @@ while IFS= read -r -d '' file; do
     echo "core header policy: ${file#"$root"/} uses exceptions or RTTI" >&2
     status=1
   fi
-done < <(find "$root/core" -type f \( -name '*.hpp' -o -name '*.cpp' -o -name '*.h' \) -print0)
+done < <(find "$root/core" "$root/hal" -type f \( -name '*.hpp' -o -name '*.cpp' -o -name '*.h' \) -print0)
 if [[ $status -eq 0 ]]; then
-  echo "core header policy: ok ($(find "$root/core" -type f \( -name '*.hpp' -o -name '*.cpp' \) | wc -l) files)"
+  echo "core header policy: ok ($(find "$root/core" "$root/hal" -type f \( -name '*.hpp' -o -name '*.cpp' \) | wc -l) files)"
 fi
 exit $status
