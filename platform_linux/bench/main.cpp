@@ -2,6 +2,7 @@
 #include <iostream>
 #include <string>
 
+#include "suite_backend.hpp"
 #include "suites.hpp"
 
 namespace {
@@ -14,6 +15,8 @@ const Suite kSuites[] = {
      kestrel::bench::run_predict_suite},
     {"predict_tune", "how the bezier variant was tuned (seeds disjoint from predict's)",
      kestrel::bench::run_predict_tune_suite},
+    {"backend", "spatial-temporal trajectory optimization in a corridor (--quick)",
+     kestrel::bench::run_backend_suite},
 };
 
 int usage() {

@@ -1,0 +1,162 @@
+// The spatial-temporal back-end (Fast-Tracker Sect. IV-C): from a corridor of overlapping cubes
+// and start / end states to a validated minimum-jerk-like trajectory, or a failure status.
+//
+//   1. one piece per cube; waypoints at the centres of the overlaps, durations from a speed
+//      well under v_max (the start decides the answer under a fixed budget);
+//   2. L-BFGS on J_S + J_F + J_D (spatial_temporal_cost.hpp), a fixed budget per round;
+//   3. split pieces that leave their cube or break v_max / a_max, re-optimize from the current
+//      answer; at most split_rounds times;
+//   4. validate (trajectory_validator.hpp). Only a validated trajectory is written to `out`.
+//
+// The end state is the caller's: for tracking, the front-end path's end position and velocity
+// (the vehicle keeps moving with the target); for re-locating, rest or the predicted target
+// velocity. All memory is in the caller-owned workspace.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstddef>
+
+#include "backend/backend_config.hpp"
+#include "backend/backend_status.hpp"
+#include "backend/corridor_problem.hpp"
+#include "backend/minimum_jerk.hpp"
+#include "backend/spatial_temporal_cost.hpp"
+#include "backend/trajectory_validator.hpp"
+#include "base/static_vector.hpp"
+#include "map/occupancy_query.hpp"
+#include "optim/lbfgs.hpp"
+#include "traj/piecewise_trajectory.hpp"
+
+namespace kestrel::backend {
+
+// Decision variables for M pieces: 3 (M - 1) waypoint coordinates and M time variables.
+constexpr std::size_t decision_dimension(std::size_t pieces) {
+    return pieces == 0 ? 0 : 4 * pieces - 3;
+}
+
+template <std::size_t MaxPieces, std::size_t MaxDim, std::size_t History>
+class TrajectoryOptimizer {
+    static_assert(MaxPieces >= 1, "need at least one piece");
+    static_assert(MaxDim >= decision_dimension(MaxPieces),
+                  "the L-BFGS dimension must hold 4 * pieces - 3 variables");
+
+  public:
+    using Lbfgs = optim::LbfgsWorkspace<MaxDim, History>;
+    using Vector = typename Lbfgs::Vector;
+    using Trajectory = traj::PiecewiseTrajectory<MaxPieces>;
+
+    TrajectoryOptimizer() : solver_(jerk_storage_.buffers()) {}
+    TrajectoryOptimizer(const TrajectoryOptimizer&) = delete;
+    TrajectoryOptimizer& operator=(const TrajectoryOptimizer&) = delete;
+
+    // `out` is cleared, and filled only when the result is kValidated.
+    BackendResult optimize(const BackendConfig& config, const map::OccupancyQuery& map,
+                           const IVector<Eigen::AlignedBox3d>& corridor,
+                           const traj::KinematicState& start, const traj::KinematicState& end,
+                           Trajectory& out) {
+        out.clear();
+        BackendResult result;
+        result.bad_input = check_inputs(config, corridor, start, end, MaxPieces);
+        if (result.bad_input != BadInput::kNone) {
+            result.status = BackendStatus::kBadInput;
+            return result;
+        }
+        PieceLayout layout{boxes_.data(), waypoints_.data(), durations_.data(), flags_.data(),
+                           MaxPieces};
+        initial_guess(config, corridor, start, end, layout);
+        stretch_initial_durations(config, start, end, solver_, layout);
+
+        CostWeights weights;
+        weights.time = config.time_weight;
+        weights.barrier = config.barrier_weight;
+        weights.speed = config.speed_penalty_weight;
+        weights.accel = config.accel_penalty_weight;
+        weights.speed_limit = config.penalty_limit_scale * config.max_speed;
+        weights.accel_limit = config.penalty_limit_scale * config.max_accel;
+        SpatialTemporalCost cost(solver_,
+                                 CostBuffers{eval_waypoints_.data(), eval_durations_.data(),
+                                             grad_waypoints_.data(), grad_durations_.data()},
+                                 weights);
+        const optim::LbfgsConfig lbfgs_config = config.lbfgs();
+        auto objective = [&cost](const Vector& x, Vector& gradient) {
+            gradient.resize(x.size());
+            return cost.evaluate(x.data(), gradient.data());
+        };
+
+        for (int round = 0;; ++round) {
+            cost.set_problem(start, end, boxes_.data(), layout.pieces);
+            x_.resize(static_cast<Eigen::Index>(cost.dimension()));
+            cost.pack(waypoints_.data(), durations_.data(), x_.data());
+            const optim::LbfgsResult run =
+                optim::lbfgs_minimize<MaxDim, History>(objective, x_, lbfgs_config, lbfgs_);
+            ++result.optimizer_runs;
+            result.iterations += run.iterations;
+            result.evaluations += run.evaluations;
+            if (run.status == optim::LbfgsStatus::kBudgetExhausted) result.budget_exhausted = true;
+            if (run.status == optim::LbfgsStatus::kNotFiniteStart ||
+                run.status == optim::LbfgsStatus::kInvalidArgument) {
+                result.status = BackendStatus::kSolveFailed;
+                return result;
+            }
+            result.cost = run.cost;
+            cost.unpack(x_.data(), waypoints_.data(), durations_.data());
+            if (!build_pieces(start, end, layout.pieces)) {
+                result.status = BackendStatus::kSolveFailed;
+                return result;
+            }
+            const traj::TrajectoryView view(pieces_.data(), layout.pieces);
+            if (round >= config.split_rounds) break;
+            if (mark_pieces_to_split(view, config, layout, result.samples_checked) == 0) break;
+            if (split_marked_pieces(view, layout) == 0) break;  // out of capacity
+            ++result.split_rounds;
+        }
+
+        const traj::TrajectoryView view(pieces_.data(), layout.pieces);
+        const ValidationReport report =
+            validate_trajectory(view, corridor, map, start, end, config);
+        result.pieces = static_cast<int>(layout.pieces);
+        result.samples_checked += report.samples;
+        result.duration_s = view.duration();
+        result.max_speed = report.max_speed;
+        result.max_accel = report.max_accel;
+        result.failure = report.failure;
+        if (!report.ok()) {
+            result.status = BackendStatus::kValidationFailed;
+            return result;
+        }
+        for (std::size_t i = 0; i < layout.pieces; ++i) {
+            if (!out.push_back(pieces_[i].coeffs, pieces_[i].duration)) {
+                out.clear();
+                result.status = BackendStatus::kSolveFailed;
+                return result;
+            }
+        }
+        result.status = BackendStatus::kValidated;
+        return result;
+    }
+
+  private:
+    bool build_pieces(const traj::KinematicState& start, const traj::KinematicState& end,
+                      std::size_t pieces) {
+        if (!solver_.solve(start, end, waypoints_.data(), durations_.data(), pieces)) return false;
+        for (std::size_t i = 0; i < pieces; ++i) pieces_[i] = solver_.piece(i);
+        return true;
+    }
+
+    MinimumJerkStorage<MaxPieces> jerk_storage_;
+    MinimumJerk solver_;
+    Lbfgs lbfgs_;
+    Vector x_;
+    std::array<Eigen::AlignedBox3d, MaxPieces> boxes_{};
+    std::array<Eigen::Vector3d, MaxPieces> waypoints_{};
+    std::array<double, MaxPieces> durations_{};
+    std::array<bool, MaxPieces> flags_{};
+    std::array<Eigen::Vector3d, MaxPieces> eval_waypoints_{};
+    std::array<double, MaxPieces> eval_durations_{};
+    std::array<Eigen::Vector3d, MaxPieces> grad_waypoints_{};
+    std::array<double, MaxPieces> grad_durations_{};
+    std::array<traj::PolynomialPiece, MaxPieces> pieces_{};
+};
+
+}  // namespace kestrel::backend
