@@ -3,6 +3,7 @@
 #include <string>
 
 #include "suite_backend.hpp"
+#include "suite_map.hpp"
 #include "suites.hpp"
 
 namespace {
@@ -15,6 +16,8 @@ const Suite kSuites[] = {
      kestrel::bench::run_predict_suite},
     {"predict_tune", "how the bezier variant was tuned (seeds disjoint from predict's)",
      kestrel::bench::run_predict_tune_suite},
+    {"map", "rolling occupancy map: depth-frame integration, box queries, memory",
+     kestrel::bench::run_map_suite},
     {"backend", "spatial-temporal trajectory optimization in a corridor (--quick)",
      kestrel::bench::run_backend_suite},
 };

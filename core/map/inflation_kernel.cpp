@@ -1,0 +1,31 @@
+#include "map/inflation_kernel.hpp"
+
+#include <cmath>
+
+namespace kestrel::map {
+
+bool InflationKernel::build(double radius_cells) {
+    count_ = 0;
+    reach_ = 0;
+    if (!std::isfinite(radius_cells) || radius_cells < 0.0 || radius_cells > 100.0) return false;
+    const double limit = radius_cells * radius_cells + 1e-6;
+    const int reach = static_cast<int>(std::floor(radius_cells + 1e-6));
+    for (int dz = -reach; dz <= reach; ++dz) {
+        for (int dy = -reach; dy <= reach; ++dy) {
+            for (int dx = -reach; dx <= reach; ++dx) {
+                if (static_cast<double>(dx * dx + dy * dy + dz * dz) > limit) continue;
+                if (count_ == offsets_.size()) {
+                    count_ = 0;
+                    return false;
+                }
+                offsets_[count_++] =
+                    KernelOffset{static_cast<std::int8_t>(dx), static_cast<std::int8_t>(dy),
+                                 static_cast<std::int8_t>(dz)};
+            }
+        }
+    }
+    reach_ = reach;
+    return true;
+}
+
+}  // namespace kestrel::map

@@ -1,0 +1,36 @@
+// The cells within the vehicle radius of a cell: the footprint that one occupied voxel adds to
+// the inflated layer (and that the vehicle's own body clears at each frame).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "map/map_config.hpp"
+
+namespace kestrel::map {
+
+struct KernelOffset {
+    std::int8_t dx = 0;
+    std::int8_t dy = 0;
+    std::int8_t dz = 0;
+};
+
+class InflationKernel {
+  public:
+    // Offsets whose centre-to-centre distance is at most `radius_cells` (a small tolerance keeps
+    // exact decimal radii such as 0.3 / 0.1 inclusive). Fails when more than kMaxKernelOffsets.
+    bool build(double radius_cells);
+    std::size_t size() const { return count_; }
+    int reach() const { return reach_; }  // largest |offset| along any axis
+    const KernelOffset& operator[](std::size_t i) const { return offsets_[i]; }
+    const KernelOffset* begin() const { return offsets_.data(); }
+    const KernelOffset* end() const { return offsets_.data() + count_; }
+
+  private:
+    std::array<KernelOffset, kMaxKernelOffsets> offsets_{};
+    std::size_t count_ = 0;
+    int reach_ = 0;
+};
+
+}  // namespace kestrel::map

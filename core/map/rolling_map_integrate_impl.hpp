@@ -1,0 +1,279 @@
+#pragma once
+
+// RollingMap, part 3 of 3: integrating depth images and point clouds. Included at the end of
+// rolling_map.hpp; do not include directly.
+//
+// A frame is integrated in three passes, so that each voxel changes at most once per frame per
+// kind and a hit wins over a miss:
+//   1. readings -> endpoints: invalid (zero, NaN, Inf, nearer than min_range) and masked
+//      readings are dropped; a reading beyond max_range becomes a clear-only endpoint at
+//      max_range; endpoints falling in the same voxel (per kind) are merged into one ray.
+//   2. every hit voxel is updated once (stamped "hit this frame").
+//   3. one DDA ray per merged endpoint, from the sensor origin to the endpoint voxel's centre:
+//      each traversed voxel not stamped this frame gets one miss (a hit ray's end voxel is not
+//      missed; a clear ray's end voxel is).
+// Merging keys on global cells and every ray runs on the world-fixed lattice, so the updates
+// of a voxel do not depend on where the window is (rolling equivalence).
+
+#include <cmath>
+
+#include "map/rolling_map.hpp"
+#include "map/target_mask.hpp"
+
+namespace kestrel::map {
+
+namespace rolling_map_detail {
+inline constexpr std::uint32_t kRayHitFlag = 0x80000000u;
+}  // namespace rolling_map_detail
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+bool RollingMap<N, Z, R>::accept_frame(Timestamp stamp, const BodyPose& body,
+                                       const Eigen::Isometry3d& extrinsic, const TargetMask& target,
+                                       IntegrationReport& report,
+                                       Eigen::Isometry3d& sensor_to_world) {
+    const double q_norm = body.orientation.coeffs().norm();
+    const bool target_ok =
+        !target.enabled ||
+        (is_sane_point(target.center) && std::isfinite(target.radius) && target.radius >= 0.0 &&
+         std::isfinite(target.height) && target.height >= 0.0);
+    if (!is_sane_point(body.position) || !std::isfinite(q_norm) || q_norm < 0.9 || q_norm > 1.1 ||
+        !extrinsic.matrix().allFinite() || extrinsic.translation().cwiseAbs().maxCoeff() > 100.0 ||
+        !target_ok) {
+        rejects_.count(MapReject::kFrameNotFinite);
+        report.status = Status::kNotFinite;
+        return false;
+    }
+    if (has_frame_ && stamp <= last_stamp_) {
+        rejects_.count(MapReject::kFrameOutOfOrder);
+        report.status = Status::kOutOfOrder;
+        return false;
+    }
+    sensor_to_world =
+        Eigen::Translation3d(body.position) * body.orientation.normalized() * extrinsic;
+    return true;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+void RollingMap<N, Z, R>::begin_frame(const Eigen::Vector3d& sensor_origin) {
+    sensor_origin_ = sensor_origin;
+    sensor_cell_ = grid_.cell_of(sensor_origin);
+    ray_count_ = 0;
+    ++frame_tag_;
+    if (frame_tag_ > 127) {  // stamps 2..255 are used up: start again from clean stamps
+        for (VoxelCell& cell : voxels_) cell.stamp = 0;
+        frame_tag_ = 1;
+    }
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+void RollingMap<N, Z, R>::add_reading(const Eigen::Vector3d& endpoint, bool hit,
+                                      IntegrationReport& report) {
+    const CellIndex e = grid_.cell_of(endpoint);
+    const std::int32_t dx = e.x - sensor_cell_.x + kMaxRangeCells;
+    const std::int32_t dy = e.y - sensor_cell_.y + kMaxRangeCells;
+    const std::int32_t dz = e.z - sensor_cell_.z + kMaxRangeCells;
+    // max_range < kMaxRangeCells cells (validated), so this cannot fail; keep it cheap anyway.
+    if (static_cast<std::uint32_t>(dx) >= static_cast<std::uint32_t>(kMergeWidth) ||
+        static_cast<std::uint32_t>(dy) >= static_cast<std::uint32_t>(kMergeWidth) ||
+        static_cast<std::uint32_t>(dz) >= static_cast<std::uint32_t>(kMergeWidth)) {
+        return;
+    }
+    const auto index = static_cast<std::uint32_t>(dx + kMergeWidth * (dy + kMergeWidth * dz));
+    std::uint64_t& word = (hit ? merge_hit_ : merge_clear_)[index >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (index & 63u);
+    if ((word & bit) != 0) return;  // merged with an earlier ray
+    if (ray_count_ >= ray_budget_) {
+        ++report.rays_over_budget;
+        rejects_.count(MapReject::kRayOverBudget);
+        return;
+    }
+    word |= bit;
+    rays_[ray_count_++] = index | (hit ? rolling_map_detail::kRayHitFlag : 0u);
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+void RollingMap<N, Z, R>::cast_rays(IntegrationReport& report) {
+    const auto hit_code = static_cast<std::uint8_t>(2 * frame_tag_);
+    const auto miss_code = static_cast<std::uint8_t>(2 * frame_tag_ + 1);
+    const auto end_cell = [&](std::uint32_t ray) {
+        const std::uint32_t index = ray & ~rolling_map_detail::kRayHitFlag;
+        const auto w = static_cast<std::uint32_t>(kMergeWidth);
+        return CellIndex{
+            sensor_cell_.x + static_cast<std::int32_t>(index % w) - kMaxRangeCells,
+            sensor_cell_.y + static_cast<std::int32_t>((index / w) % w) - kMaxRangeCells,
+            sensor_cell_.z + static_cast<std::int32_t>(index / (w * w)) - kMaxRangeCells};
+    };
+    for (std::size_t i = 0; i < ray_count_; ++i) {
+        if ((rays_[i] & rolling_map_detail::kRayHitFlag) == 0) continue;
+        const CellIndex e = end_cell(rays_[i]);
+        if (!in_window(e)) continue;
+        const std::size_t v = voxel_index(e);
+        if (voxels_[v].stamp == hit_code) continue;
+        set_voxel(e, v, table_.update(voxels_[v].log_odds, table_.hit));
+        voxels_[v].stamp = hit_code;
+        ++report.voxels_hit;
+    }
+    for (std::size_t i = 0; i < ray_count_; ++i) {
+        const bool hit = (rays_[i] & rolling_map_detail::kRayHitFlag) != 0;
+        const CellIndex e = end_cell(rays_[i]);
+        bool entered = false;
+        report.ray_steps +=
+            traverse_segment(grid_, sensor_origin_, grid_.center_of(e), [&](const CellIndex& c) {
+                if (!in_window(c)) return !entered;  // the window is convex: once out, done
+                entered = true;
+                if (hit && c == e) return true;
+                const std::size_t v = voxel_index(c);
+                const std::uint8_t s = voxels_[v].stamp;
+                if (s == hit_code || s == miss_code) return true;
+                voxels_[v].stamp = miss_code;
+                set_voxel(c, v, table_.update(voxels_[v].log_odds, table_.miss));
+                ++report.voxels_missed;
+                return true;
+            });
+        const std::uint32_t index = rays_[i] & ~rolling_map_detail::kRayHitFlag;
+        (hit ? merge_hit_ : merge_clear_)[index >> 6] &= ~(std::uint64_t{1} << (index & 63u));
+    }
+    report.rays_cast = static_cast<std::uint32_t>(ray_count_);
+    ray_count_ = 0;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+void RollingMap<N, Z, R>::end_frame(Timestamp stamp, const Eigen::Vector3d& body_position,
+                                    IntegrationReport& report) {
+    if (config_.clear_footprint) {
+        // The vehicle's own body is free space; only unknown voxels change.
+        const CellIndex b = grid_.cell_of(body_position);
+        const std::int8_t observed_free = table_.update(LogOddsTable::kUnknown, table_.miss);
+        for (const KernelOffset& o : kernel_) {
+            const CellIndex c{b.x + o.dx, b.y + o.dy, b.z + o.dz};
+            if (!in_window(c)) continue;
+            const std::size_t v = voxel_index(c);
+            if (voxels_[v].log_odds == LogOddsTable::kUnknown) set_voxel(c, v, observed_free);
+        }
+    }
+    last_stamp_ = stamp;
+    has_frame_ = true;
+    vehicle_position_ = body_position;
+    report.status = report.rays_over_budget > 0 ? Status::kBudgetExhausted : Status::kOk;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+IntegrationReport RollingMap<N, Z, R>::integrate(const DepthFrame& frame) {
+    IntegrationReport report;
+    const PinholeIntrinsics& k = frame.intrinsics;
+    const int stride = frame.row_stride == 0 ? frame.width : frame.row_stride;
+    if (!initialized_ || frame.depth_mm == nullptr || frame.width <= 0 || frame.height <= 0 ||
+        frame.width > 16384 || frame.height > 16384 || stride < frame.width ||
+        !std::isfinite(k.fx) || !std::isfinite(k.fy) || !(k.fx > 0.0) || !(k.fy > 0.0) ||
+        !std::isfinite(k.cx) || !std::isfinite(k.cy)) {
+        rejects_.count(MapReject::kFrameMalformed);
+        report.status = initialized_ ? Status::kInvalidArgument : Status::kNotReady;
+        return report;
+    }
+    Eigen::Isometry3d camera_to_world;
+    if (!accept_frame(frame.stamp, frame.body, frame.camera_to_body, frame.target, report,
+                      camera_to_world))
+        return report;
+    const ImageMask mask = project_target_mask(frame.target, config_.target_mask_margin,
+                                               camera_to_world, k, frame.width, frame.height);
+    const Eigen::Matrix3d rotation = camera_to_world.linear();
+    const Eigen::Vector3d origin = camera_to_world.translation();
+    begin_frame(origin);
+    const double inv_fx = 1.0 / k.fx;
+    const double inv_fy = 1.0 / k.fy;
+    const double min_range = config_.min_range;
+    const double max_range = config_.max_range;
+    const int skip = config_.pixel_skip;
+    for (int v = 0; v < frame.height; v += skip) {
+        const std::uint16_t* row =
+            frame.depth_mm + static_cast<std::ptrdiff_t>(v) * static_cast<std::ptrdiff_t>(stride);
+        const double b = (v - k.cy) * inv_fy;
+        for (int u = 0; u < frame.width; u += skip) {
+            ++report.readings;
+            const std::uint16_t mm = row[u];
+            if (mm == 0) {
+                ++report.readings_invalid;
+                rejects_.count(MapReject::kReadingInvalid);
+                continue;
+            }
+            const double depth = static_cast<double>(mm) * 1e-3;
+            const double a = (u - k.cx) * inv_fx;
+            const double range = depth * std::sqrt(1.0 + a * a + b * b);
+            if (range < min_range) {
+                ++report.readings_too_near;
+                rejects_.count(MapReject::kReadingTooNear);
+                continue;
+            }
+            if (mask.contains(u, v, depth)) {
+                ++report.readings_masked;
+                rejects_.count(MapReject::kReadingMasked);
+                continue;
+            }
+            Eigen::Vector3d point(a * depth, b * depth, depth);
+            const bool hit = range <= max_range;
+            if (hit) {
+                ++report.readings_hit;
+            } else {
+                point *= max_range / range;
+                ++report.readings_clear;
+            }
+            add_reading(rotation * point + origin, hit, report);
+        }
+    }
+    cast_rays(report);
+    end_frame(frame.stamp, frame.body.position, report);
+    return report;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+IntegrationReport RollingMap<N, Z, R>::integrate(const PointCloudFrame& frame) {
+    IntegrationReport report;
+    if (!initialized_ || (frame.points == nullptr && frame.count > 0) || frame.count > 100000000u) {
+        rejects_.count(MapReject::kFrameMalformed);
+        report.status = initialized_ ? Status::kInvalidArgument : Status::kNotReady;
+        return report;
+    }
+    Eigen::Isometry3d sensor_to_world;
+    if (!accept_frame(frame.stamp, frame.body, frame.sensor_to_body, frame.target, report,
+                      sensor_to_world))
+        return report;
+    const Eigen::AlignedBox3d masked_box = target_box(frame.target, config_.target_mask_margin);
+    const Eigen::Matrix3d rotation = sensor_to_world.linear();
+    const Eigen::Vector3d origin = sensor_to_world.translation();
+    begin_frame(origin);
+    for (std::size_t i = 0; i < frame.count; ++i) {
+        ++report.readings;
+        Eigen::Vector3d point = frame.points[i];
+        const double range = point.norm();
+        if (!point.allFinite() || !std::isfinite(range) || range == 0.0) {
+            ++report.readings_invalid;
+            rejects_.count(MapReject::kReadingInvalid);
+            continue;
+        }
+        if (range < config_.min_range) {
+            ++report.readings_too_near;
+            rejects_.count(MapReject::kReadingTooNear);
+            continue;
+        }
+        const Eigen::Vector3d world = rotation * point + origin;
+        if (frame.target.enabled && masked_box.contains(world)) {
+            ++report.readings_masked;
+            rejects_.count(MapReject::kReadingMasked);
+            continue;
+        }
+        const bool hit = range <= config_.max_range;
+        if (hit) {
+            ++report.readings_hit;
+            add_reading(world, true, report);
+        } else {
+            point *= config_.max_range / range;
+            ++report.readings_clear;
+            add_reading(rotation * point + origin, false, report);
+        }
+    }
+    cast_rays(report);
+    end_frame(frame.stamp, frame.body.position, report);
+    return report;
+}
+
+}  // namespace kestrel::map

@@ -1,0 +1,168 @@
+#pragma once
+
+// RollingMap, part 2 of 3: the queries of search, corridor and safety checks. Included at the
+// end of rolling_map.hpp; do not include directly.
+//
+// "Free" at voxel level: a vehicle centred anywhere in a cell is free when no occupied voxel
+// centre lies within the inflation radius of that cell's centre, the cell is not cut by the
+// ground/ceiling planes (with the radius), and the unknown policy allows it.
+
+#include <cmath>
+#include <limits>
+
+#include "map/rolling_map.hpp"
+
+namespace kestrel::map {
+
+namespace rolling_map_detail {
+
+// One distance expression for point and box queries, so both agree to the last bit.
+inline double squared_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const double dx = a.x() - b.x();
+    const double dy = a.y() - b.y();
+    const double dz = a.z() - b.z();
+    return (dx * dx + dy * dy) + dz * dz;
+}
+
+}  // namespace rolling_map_detail
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+Eigen::AlignedBox3d RollingMap<N, Z, R>::bounds() const {
+    const double res = grid_.resolution();
+    const auto n = static_cast<double>(N);
+    const Eigen::Vector3d lo(origin_x_ * res, origin_y_ * res, grid_.z_origin());
+    const Eigen::Vector3d hi((origin_x_ + n) * res, (origin_y_ + n) * res,
+                             grid_.z_origin() + levels_ * res);
+    return Eigen::AlignedBox3d(lo, hi);
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+bool RollingMap<N, Z, R>::unknown_blocks(const CellIndex& c) const {
+    if (config_.unknown_policy == UnknownPolicy::kFree) return false;
+    if (((unknown_bits_[column_index(c.x, c.y)] >> c.z) & 1u) == 0) return false;
+    if (config_.unknown_policy == UnknownPolicy::kOccupied) return true;
+    const double r = config_.unknown_near_radius;
+    return rolling_map_detail::squared_distance(grid_.center_of(c), vehicle_position_) <= r * r;
+}
+
+// Unknown levels z0..z1 of column (x, y) within the near radius of the vehicle.
+template <std::size_t N, std::size_t Z, std::size_t R>
+typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::near_unknown_levels(
+    std::int32_t x, std::int32_t y, std::int32_t z0, std::int32_t z1) const {
+    ColumnBits bits = unknown_bits_[column_index(x, y)] & level_range(z0, z1);
+    ColumnBits blocked = 0;
+    while (bits != 0) {
+        const auto z = static_cast<std::int32_t>(__builtin_ctzll(bits));
+        bits &= static_cast<ColumnBits>(bits - 1);
+        if (unknown_blocks(CellIndex{x, y, z}))
+            blocked |= static_cast<ColumnBits>(ColumnBits{1} << z);
+    }
+    return blocked;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+VoxelState RollingMap<N, Z, R>::cell_state(const CellIndex& c) const {
+    if (!initialized_ || !in_window(c)) return VoxelState::kOutside;
+    const std::int8_t value = voxels_[voxel_index(c)].log_odds;
+    if (value == LogOddsTable::kUnknown) return VoxelState::kUnknown;
+    return table_.is_occupied(value) ? VoxelState::kOccupied : VoxelState::kFree;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+VoxelState RollingMap<N, Z, R>::voxel_state(const Eigen::Vector3d& p) const {
+    if (!initialized_ || !is_sane_point(p)) return VoxelState::kOutside;
+    return cell_state(grid_.cell_of(p));
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+bool RollingMap<N, Z, R>::is_inflated_occupied(const Eigen::Vector3d& p) const {
+    if (!initialized_ || !is_sane_point(p)) return false;
+    return cell_inflated(grid_.cell_of(p));
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+bool RollingMap<N, Z, R>::is_free(const Eigen::Vector3d& p) const {
+    if (!initialized_ || !is_sane_point(p)) return false;
+    const CellIndex c = grid_.cell_of(p);
+    if (!in_window(c)) return false;
+    const ColumnBits blocked = inflated_bits_[column_index(c.x, c.y)] | plane_bits_;
+    if (((blocked >> c.z) & 1u) != 0) return false;
+    return !unknown_blocks(c);
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+bool RollingMap<N, Z, R>::is_box_free(const Eigen::AlignedBox3d& box) const {
+    if (!initialized_ || box.isEmpty() || !is_sane_point(box.min()) || !is_sane_point(box.max()))
+        return false;
+    const CellIndex lo = grid_.cell_of(box.min());
+    const CellIndex hi = grid_.cell_of(box.max());
+    if (!in_window(lo) || !in_window(hi)) return false;
+    const ColumnBits levels = level_range(lo.z, hi.z);
+    if ((plane_bits_ & levels) != 0) return false;
+    const bool all_unknown = config_.unknown_policy == UnknownPolicy::kOccupied;
+    for (std::int32_t y = lo.y; y <= hi.y; ++y) {
+        const std::size_t row = (static_cast<std::uint32_t>(y) & (N - 1)) * N;
+        ColumnBits any = 0;
+        for (std::int32_t x = lo.x; x <= hi.x; ++x) {
+            const std::size_t column = row + (static_cast<std::uint32_t>(x) & (N - 1));
+            any |= inflated_bits_[column];
+            if (all_unknown) any |= unknown_bits_[column];
+        }
+        if ((any & levels) != 0) return false;
+    }
+    if (config_.unknown_policy != UnknownPolicy::kOccupiedNearVehicle) return true;
+    // Skip the near test when the box's cell centres are all clearly beyond the radius.
+    const Eigen::AlignedBox3d centres(grid_.center_of(lo), grid_.center_of(hi));
+    const double r = config_.unknown_near_radius;
+    if (centres.squaredExteriorDistance(vehicle_position_) > r * r * (1.0 + 1e-9) + 1e-12)
+        return true;
+    for (std::int32_t y = lo.y; y <= hi.y; ++y)
+        for (std::int32_t x = lo.x; x <= hi.x; ++x)
+            if (near_unknown_levels(x, y, lo.z, hi.z) != 0) return false;
+    return true;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+bool RollingMap<N, Z, R>::is_segment_free(const Eigen::Vector3d& a,
+                                          const Eigen::Vector3d& b) const {
+    if (!initialized_ || !is_sane_point(a) || !is_sane_point(b)) return false;
+    bool free = true;
+    traverse_segment(grid_, a, b, [&](const CellIndex& c) {
+        const bool ok =
+            in_window(c) &&
+            (((inflated_bits_[column_index(c.x, c.y)] | plane_bits_) >> c.z) & 1u) == 0 &&
+            !unknown_blocks(c);
+        free = free && ok;
+        return ok;
+    });
+    return free;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+double RollingMap<N, Z, R>::nearest_occupied_distance(const Eigen::Vector3d& p,
+                                                      double max_radius) const {
+    constexpr double kNone = std::numeric_limits<double>::infinity();
+    if (!initialized_ || !is_sane_point(p) || !std::isfinite(max_radius) || max_radius < 0.0)
+        return kNone;
+    const double res = grid_.resolution();
+    const auto reach = static_cast<std::int32_t>(std::fmin(10.0, std::ceil(max_radius / res)));
+    const CellIndex c = grid_.cell_of(p);
+    if (!in_window(c)) return kNone;
+    double best_squared = max_radius * max_radius;
+    bool found = false;
+    for (std::int32_t y = c.y - reach; y <= c.y + reach; ++y)
+        for (std::int32_t x = c.x - reach; x <= c.x + reach; ++x)
+            for (std::int32_t z = c.z - reach; z <= c.z + reach; ++z) {
+                const CellIndex q{x, y, z};
+                if (!in_window(q) || !table_.is_occupied(voxels_[voxel_index(q)].log_odds))
+                    continue;
+                const double d = rolling_map_detail::squared_distance(grid_.center_of(q), p);
+                if (d <= best_squared) {
+                    best_squared = d;
+                    found = true;
+                }
+            }
+    return found ? std::sqrt(best_squared) : kNone;
+}
+
+}  // namespace kestrel::map

@@ -1,0 +1,259 @@
+// Queries against brute force, the unknown-space policy, the take-off bubble and the planes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "base/rng.hpp"
+#include "map_test_support.hpp"
+
+namespace kestrel::map {
+namespace {
+
+using test::SmallMap;
+
+MapConfig query_config(UnknownPolicy policy) {
+    MapConfig c;
+    c.max_rays_per_frame = 20000;
+    c.unknown_policy = policy;
+    c.free_bubble_radius = 0.0;
+    c.clear_footprint = false;
+    return c;
+}
+
+// Occupied points, a known-free slab and unknown elsewhere.
+void fill_random_world(SmallMap& map, Rng& rng) {
+    map.mark_free(
+        Eigen::AlignedBox3d(Eigen::Vector3d(-3.2, -1.0, -0.2), Eigen::Vector3d(3.1, 1.0, 2.0)));
+    for (int i = 0; i < 120; ++i)
+        (void)map.mark_occupied(
+            Eigen::Vector3d(rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2), rng.uniform(-0.2, 3)));
+}
+
+bool brute_box_free(const SmallMap& map, const Eigen::AlignedBox3d& box) {
+    if (box.isEmpty()) return false;
+    const CellIndex lo = map.grid().cell_of(box.min());
+    const CellIndex hi = map.grid().cell_of(box.max());
+    for (int x = lo.x; x <= hi.x; ++x)
+        for (int y = lo.y; y <= hi.y; ++y)
+            for (int z = lo.z; z <= hi.z; ++z)
+                if (!map.is_free(map.grid().center_of(CellIndex{x, y, z}))) return false;
+    return true;
+}
+
+TEST(MapQueries, BoxFreeEqualsBruteForceOnRandomBoxes) {
+    for (const UnknownPolicy policy :
+         {UnknownPolicy::kFree, UnknownPolicy::kOccupied, UnknownPolicy::kOccupiedNearVehicle}) {
+        auto map = test::make_map<SmallMap>(query_config(policy), Eigen::Vector3d(0, 0, 1));
+        Rng rng(static_cast<std::uint64_t>(policy) + 20);
+        fill_random_world(*map, rng);
+        ASSERT_TRUE(map->set_vehicle_position(Eigen::Vector3d(0.3, 0.9, 1.2)));
+        int free_count = 0;
+        for (int i = 0; i < 3000; ++i) {
+            const Eigen::Vector3d a(rng.uniform(-3.5, 3.5), rng.uniform(-3.5, 3.5),
+                                    rng.uniform(-0.4, 3.2));
+            const double size = i % 2 == 0 ? 0.5 : rng.uniform(0.0, 1.5);
+            const Eigen::Vector3d extent(rng.uniform(0.0, size), rng.uniform(0.0, size),
+                                         rng.uniform(0.0, size));
+            const Eigen::AlignedBox3d box(a, a + extent);
+            const bool fast = map->is_box_free(box);
+            EXPECT_EQ(fast, brute_box_free(*map, box)) << to_string(policy) << " box " << i;
+            free_count += fast;
+        }
+        EXPECT_GT(free_count, 50) << to_string(policy);
+    }
+}
+
+TEST(MapQueries, DegenerateBoxesAreNotFree) {
+    auto map =
+        test::make_map<SmallMap>(query_config(UnknownPolicy::kFree), Eigen::Vector3d(0, 0, 1));
+    EXPECT_TRUE(map->is_box_free(
+        Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.5, 0.5, 1.5))));
+    EXPECT_FALSE(map->is_box_free(Eigen::AlignedBox3d()));  // empty
+    EXPECT_FALSE(map->is_box_free(
+        Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, NAN), Eigen::Vector3d(0.5, 0.5, 1.5))));
+    EXPECT_FALSE(map->is_box_free(
+        Eigen::AlignedBox3d(Eigen::Vector3d(3.0, 0, 1), Eigen::Vector3d(3.5, 0.5, 1.5))));
+    EXPECT_FALSE(map->is_free(Eigen::Vector3d(0, 0, 3.1)));  // above the band
+    EXPECT_FALSE(map->is_free(Eigen::Vector3d(INFINITY, 0, 1)));
+}
+
+TEST(MapQueries, SegmentFreeAgreesWithDenseSampling) {
+    auto map =
+        test::make_map<SmallMap>(query_config(UnknownPolicy::kOccupied), Eigen::Vector3d(0, 0, 1));
+    Rng rng(8);
+    fill_random_world(*map, rng);
+    int free_count = 0;
+    for (int i = 0; i < 500; ++i) {
+        const Eigen::Vector3d a(rng.uniform(-3, 3), rng.uniform(-1, 1), rng.uniform(0.4, 1.9));
+        const Eigen::Vector3d b =
+            a + Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.3, 0.3));
+        bool sampled = true;
+        for (int k = 0; k <= 400; ++k) sampled = sampled && map->is_free(a + (b - a) * (k / 400.0));
+        const bool fast = map->is_segment_free(a, b);
+        if (fast) {
+            EXPECT_TRUE(sampled) << i;
+        }
+        if (!sampled) {
+            EXPECT_FALSE(fast) << i;
+        }
+        free_count += fast;
+    }
+    EXPECT_GT(free_count, 20);
+    EXPECT_FALSE(map->is_segment_free(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(5, 0, 1)));
+}
+
+TEST(MapQueries, NearestOccupiedDistanceEqualsBruteForce) {
+    auto map =
+        test::make_map<SmallMap>(query_config(UnknownPolicy::kFree), Eigen::Vector3d(0, 0, 1));
+    Rng rng(9);
+    std::vector<Eigen::Vector3d> centres;
+    for (int i = 0; i < 200; ++i) {
+        const Eigen::Vector3d p(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(0, 2.5));
+        ASSERT_TRUE(map->mark_occupied(p));
+        centres.push_back(map->grid().center_of(map->grid().cell_of(p)));
+    }
+    for (int i = 0; i < 300; ++i) {
+        const Eigen::Vector3d q(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(0, 2.5));
+        double best = INFINITY;
+        for (const auto& c : centres)
+            if ((c - q).norm() <= 0.6) best = std::min(best, (c - q).norm());
+        const double d = map->nearest_occupied_distance(q, 0.6);
+        if (std::isinf(best)) {
+            EXPECT_TRUE(std::isinf(d));
+        } else {
+            EXPECT_NEAR(d, best, 1e-9);
+        }
+    }
+}
+
+TEST(MapQueries, PlanesAndTheBandBound) {
+    MapConfig c = query_config(UnknownPolicy::kFree);
+    c.ceiling_enabled = true;
+    c.ceiling_z = 2.5;
+    auto map = test::make_map<SmallMap>(c, Eigen::Vector3d(0, 0, 1));
+    EXPECT_FALSE(map->is_free(Eigen::Vector3d(0, 0, 0.25)));  // within the radius of the ground
+    EXPECT_TRUE(map->is_free(Eigen::Vector3d(0, 0, 0.35)));
+    EXPECT_TRUE(map->is_free(Eigen::Vector3d(0, 0, 2.15)));
+    EXPECT_FALSE(map->is_free(Eigen::Vector3d(0, 0, 2.25)));  // within the radius of the ceiling
+    EXPECT_FALSE(map->is_box_free(
+        Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0.5, 0.5, 1.0))));
+    EXPECT_TRUE(map->is_box_free(
+        Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0.31), Eigen::Vector3d(0.5, 0.5, 1.0))));
+}
+
+TEST(MapQueries, MarkFreeRemovesObstaclesAndTheirInflation) {
+    auto map =
+        test::make_map<SmallMap>(query_config(UnknownPolicy::kFree), Eigen::Vector3d(0, 0, 1));
+    const Eigen::Vector3d p(1.05, 1.05, 1.05);
+    ASSERT_TRUE(map->mark_occupied(p));
+    EXPECT_FALSE(map->is_free(p + Eigen::Vector3d(0.3, 0, 0)));
+    EXPECT_TRUE(map->is_free(p + Eigen::Vector3d(0.4, 0, 0)));
+    map->mark_free(Eigen::AlignedBox3d(p, p));
+    EXPECT_EQ(map->voxel_state(p), VoxelState::kFree);
+    EXPECT_TRUE(map->is_free(p + Eigen::Vector3d(0.3, 0, 0)));
+    EXPECT_FALSE(map->mark_occupied(Eigen::Vector3d(9, 9, 1)));
+}
+
+// --- unknown space -----------------------------------------------------------------------
+
+TEST(MapUnknownPolicy, EachPolicyOnAFreshMap) {
+    const Eigen::Vector3d vehicle(0.05, 0.05, 1.05);
+    const Eigen::Vector3d near = vehicle + Eigen::Vector3d(0.5, 0, 0);
+    const Eigen::Vector3d far = vehicle + Eigen::Vector3d(1.5, 0, 0);
+    auto free_map = test::make_map<SmallMap>(query_config(UnknownPolicy::kFree), vehicle);
+    auto occupied_map = test::make_map<SmallMap>(query_config(UnknownPolicy::kOccupied), vehicle);
+    auto kestrel_map =
+        test::make_map<SmallMap>(query_config(UnknownPolicy::kOccupiedNearVehicle), vehicle);
+    EXPECT_EQ(kestrel_map->voxel_state(near), VoxelState::kUnknown);
+    EXPECT_TRUE(free_map->is_free(near));
+    EXPECT_TRUE(free_map->is_free(far));
+    EXPECT_FALSE(occupied_map->is_free(near));
+    EXPECT_FALSE(occupied_map->is_free(far));
+    EXPECT_FALSE(kestrel_map->is_free(near));
+    EXPECT_TRUE(kestrel_map->is_free(far));
+    // The near region follows the vehicle.
+    ASSERT_TRUE(kestrel_map->set_vehicle_position(far));
+    EXPECT_TRUE(kestrel_map->is_free(vehicle + Eigen::Vector3d(0, -0.5, 0)));
+    EXPECT_FALSE(kestrel_map->is_free(far));
+}
+
+TEST(MapUnknownPolicy, TakeOffBubbleIsKnownFree) {
+    MapConfig c = query_config(UnknownPolicy::kOccupied);  // the strictest policy
+    c.free_bubble_radius = 1.0;
+    const Eigen::Vector3d takeoff(0.05, 0.05, 1.05);
+    auto map = test::make_map<SmallMap>(c, takeoff);
+    EXPECT_EQ(map->voxel_state(takeoff), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(takeoff + Eigen::Vector3d(0, 0.9, 0)), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(takeoff + Eigen::Vector3d(0, 1.1, 0)), VoxelState::kUnknown);
+    // Every direction can be planned in from the start, sideways included.
+    for (const Eigen::Vector3d& d : {Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, 0.5, 0),
+                                     Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(-0.5, 0, 0)}) {
+        const Eigen::Vector3d c0 = takeoff + d;
+        EXPECT_TRUE(map->is_box_free(Eigen::AlignedBox3d(c0 - Eigen::Vector3d::Constant(0.15),
+                                                         c0 + Eigen::Vector3d::Constant(0.15))));
+    }
+    // The bubble does not overwrite what was observed.
+    ASSERT_TRUE(map->mark_occupied(takeoff + Eigen::Vector3d(0.5, 0, 0)));
+    map->mark_free_sphere(takeoff, 1.0);
+    EXPECT_EQ(map->voxel_state(takeoff + Eigen::Vector3d(0.5, 0, 0)), VoxelState::kOccupied);
+}
+
+// A forward-looking camera flying down an open corridor: beside the vehicle it can still plan
+// a dodge under Kestrel's policy, which the all-occupied policy forbids far to the side.
+TEST(MapUnknownPolicy, ForwardCameraStillAllowsSidewaysPlanning) {
+    constexpr int kWidth = 64, kHeight = 48;
+    const std::vector<Eigen::AlignedBox3d> world = {
+        Eigen::AlignedBox3d(Eigen::Vector3d(5.0, -10, -1), Eigen::Vector3d(5.2, 10, 4))};
+    for (const UnknownPolicy policy :
+         {UnknownPolicy::kOccupied, UnknownPolicy::kOccupiedNearVehicle}) {
+        MapConfig c = query_config(policy);
+        c.free_bubble_radius = 1.0;
+        c.clear_footprint = true;
+        c.pixel_skip = 1;
+        auto map = test::make_map<SmallMap>(c, Eigen::Vector3d(0.05, 0.05, 1.05));
+        Eigen::Vector3d p(0.05, 0.05, 1.05);
+        for (int i = 0; i < 16; ++i) {
+            p = Eigen::Vector3d(0.05 + 0.1 * i, 0.05, 1.05);
+            (void)map->recenter(p);
+            const BodyPose body = test::pose_at(p);
+            const auto depth = test::render_depth(world, test::camera_to_world(body),
+                                                  test::small_intrinsics(), kWidth, kHeight);
+            ASSERT_EQ(
+                map->integrate(test::make_frame(depth, kWidth, kHeight, body, 1.0 + i)).status,
+                Status::kOk);
+        }
+        const auto box_at = [&](const Eigen::Vector3d& centre) {
+            return Eigen::AlignedBox3d(centre - Eigen::Vector3d::Constant(0.2),
+                                       centre + Eigen::Vector3d::Constant(0.2));
+        };
+        // Beside the vehicle: seen while it was ahead, so free under both policies.
+        EXPECT_TRUE(map->is_box_free(box_at(p + Eigen::Vector3d(0.0, 0.7, 0.0))))
+            << to_string(policy);
+        // Far to the side, never in view: only Kestrel's policy lets the planner go there.
+        const bool far_side = map->is_box_free(box_at(p + Eigen::Vector3d(-1.0, 2.5, 0.0)));
+        EXPECT_EQ(map->voxel_state(p + Eigen::Vector3d(-1.0, 2.5, 0.0)), VoxelState::kUnknown);
+        EXPECT_EQ(far_side, policy == UnknownPolicy::kOccupiedNearVehicle) << to_string(policy);
+        // The vehicle's own position is always free (bubble, then its footprint).
+        EXPECT_TRUE(map->is_free(p)) << to_string(policy);
+    }
+}
+
+TEST(MapUnknownPolicy, TheVehicleFootprintBecomesFree) {
+    MapConfig c = query_config(UnknownPolicy::kOccupiedNearVehicle);
+    c.clear_footprint = true;
+    auto map = test::make_map<SmallMap>(c, Eigen::Vector3d(0, 0, 1));
+    const Eigen::Vector3d p(1.55, -1.05, 1.55);
+    EXPECT_EQ(map->voxel_state(p), VoxelState::kUnknown);
+    PointCloudFrame f;  // no points at all: only the pose
+    f.stamp = Timestamp::from_seconds(1.0);
+    f.body = test::pose_at(p);
+    EXPECT_EQ(map->integrate(f).status, Status::kOk);
+    EXPECT_EQ(map->voxel_state(p), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(p + Eigen::Vector3d(0.3, 0, 0)), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(p + Eigen::Vector3d(0.4, 0, 0)), VoxelState::kUnknown);
+    EXPECT_EQ(map->vehicle_position(), p);
+}
+
+}  // namespace
+}  // namespace kestrel::map
