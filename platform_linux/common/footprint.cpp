@@ -2,7 +2,11 @@
 
 #include <iomanip>
 
+#include "backend/trajectory_optimizer.hpp"
 #include "board_config.hpp"
+#include "map/rolling_map.hpp"
+#include "predict/bezier_regression.hpp"
+#include "predict/target_predictor.hpp"
 
 namespace kestrel::platform {
 
@@ -29,6 +33,16 @@ void print_board_footprint(std::ostream& out) {
     row(out, "trajectory pieces", b::kTrajectoryPieces, "pieces");
     row(out, "L-BFGS dimension", b::kLbfgsDimension, "variables");
     row(out, "L-BFGS history", b::kLbfgsHistory, "pairs");
+    out << "memory of the fixed-size structures (allocated once at start-up):\n";
+    using Map = map::RollingMap<b::kMapCellsXY, b::kMapCellsZ, b::kMapRaysPerFrame>;
+    using Optimizer =
+        backend::TrajectoryOptimizer<b::kTrajectoryPieces, b::kLbfgsDimension, b::kLbfgsHistory>;
+    const std::size_t predictor =
+        sizeof(predict::TargetPredictor<b::kObservationQueue>) + sizeof(predict::BezierRegression);
+    row(out, "occupancy map", Map::footprint_bytes(), "bytes");
+    row(out, "target predictor", predictor, "bytes");
+    row(out, "back-end optimizer", sizeof(Optimizer), "bytes");
+    row(out, "total so far", Map::footprint_bytes() + predictor + sizeof(Optimizer), "bytes");
     out << "task rates:\n";
     row(out, "link", b::kLinkHz, "Hz");
     row(out, "sense", b::kSenseHz, "Hz");
