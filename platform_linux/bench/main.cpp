@@ -4,6 +4,7 @@
 
 #include "suite_backend.hpp"
 #include "suite_map.hpp"
+#include "suite_search.hpp"
 #include "suites.hpp"
 
 namespace {
@@ -18,6 +19,8 @@ const Suite kSuites[] = {
      kestrel::bench::run_predict_tune_suite},
     {"map", "rolling occupancy map: depth-frame integration, box queries, memory",
      kestrel::bench::run_map_suite},
+    {"search", "front end: kinodynamic search + corridor, Table II scenarios",
+     kestrel::bench::run_search_suite},
     {"backend", "spatial-temporal trajectory optimization in a corridor (--quick)",
      kestrel::bench::run_backend_suite},
 };
