@@ -15,6 +15,7 @@
 #include "board_config.hpp"
 #include "map/occupancy_query.hpp"
 #include "params/params.hpp"
+#include "platform_linux/bench/suite_search.hpp"
 
 namespace kestrel::bench {
 
@@ -222,10 +223,11 @@ int run_backend_suite(const SuiteArgs& args, nlohmann::json& rows) {
     const backend::BackendConfig config = backend::BackendConfig::from_params(params);
     const int cases = quick ? 40 : 400;
     const int repetitions = quick ? 1 : 3;
-    text << "backend: synthetic corridors (search corridors not yet available), " << cases
-         << " cases per scenario, median of " << repetitions << " timed runs per case; v_max "
-         << config.max_speed << " m/s, a_max " << config.max_accel << " m/s^2, budget "
-         << config.max_iterations << " iterations / " << config.max_evaluations
+    text << "backend: synthetic corridors, and the front end's corridors on the search "
+            "benchmark's queries; "
+         << cases << " cases per scenario, median of " << repetitions
+         << " timed runs per case; v_max " << config.max_speed << " m/s, a_max " << config.max_accel
+         << " m/s^2, budget " << config.max_iterations << " iterations / " << config.max_evaluations
          << " evaluations per round, " << config.split_rounds << " split rounds\n";
     text << std::left << std::setw(22) << "scenario" << std::right << std::setw(9) << "ms med"
          << std::setw(9) << "ms p99" << std::setw(9) << "ms max" << std::setw(9) << "it med"
@@ -237,14 +239,21 @@ int run_backend_suite(const SuiteArgs& args, nlohmann::json& rows) {
         const char* name;
         int lo, hi;
         std::uint64_t seed;
-    } scenarios[] = {{"synthetic_3to4_cubes", 3, 4, 101},
+    } synthetic[] = {{"synthetic_3to4_cubes", 3, 4, 101},
                      {"synthetic_5to6_cubes", 5, 6, 202},
                      {"synthetic_7to8_cubes", 7, 8, 303}};
-    for (const auto& s : scenarios) {
-        const BackendScenario scenario =
-            synthetic_backend_scenario(s.name, s.seed, cases, s.lo, s.hi);
+    std::vector<BackendScenario> scenarios;
+    for (const auto& s : synthetic) {
+        scenarios.push_back(synthetic_backend_scenario(s.name, s.seed, cases, s.lo, s.hi));
+    }
+    // The corridors the front end produces on the search benchmark's queries (Table II).
+    for (const char* name : {"simple", "medium", "hard"}) {
+        scenarios.push_back(
+            search_backend_scenario(name, quick ? 2 : 6, static_cast<std::size_t>(cases)));
+    }
+    for (const BackendScenario& scenario : scenarios) {
         nlohmann::json row = evaluate_backend_scenario(scenario, config, repetitions);
-        text << std::left << std::setw(22) << s.name << std::right << std::fixed
+        text << std::left << std::setw(22) << scenario.name << std::right << std::fixed
              << std::setprecision(3) << std::setw(9) << row["back_ms_median"].get<double>()
              << std::setw(9) << row["back_ms_p99"].get<double>() << std::setw(9)
              << row["back_ms_max"].get<double>() << std::setprecision(0) << std::setw(9)

@@ -101,9 +101,11 @@ struct ScenarioStats {
 
 using BenchSearch = search::KinodynamicSearch<20000, 20000>;
 
+// Runs the queries of one scenario. When `collect` is given, every successful query also adds
+// its corridor, start and end state there: the back-end benchmark optimizes those.
 void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
                   corridor::Corridor<64>& corr, const corridor::CorridorConfig& corridor_config,
-                  ScenarioStats& stats) {
+                  ScenarioStats& stats, BackendScenario* collect = nullptr) {
     using Clock = std::chrono::steady_clock;
     auto result = std::make_unique<search::SearchResult>();
     for (int instance = 0; instance < instances; ++instance) {
@@ -186,6 +188,14 @@ void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
             }
             if (corridor_ok) stats.cubes.push_back(double(corr.cubes.size()));
             if (valid && corridor_ok) ++stats.success;
+            if (valid && corridor_ok && collect != nullptr) {
+                BackendCase c;
+                c.corridor.assign(corr.cubes.begin(), corr.cubes.end());
+                c.start = {start.position, start.velocity, Eigen::Vector3d::Zero()};
+                c.end = {result->end_state.position, result->end_state.velocity,
+                         Eigen::Vector3d::Zero()};
+                collect->cases.push_back(std::move(c));
+            }
         }
     }
 }
@@ -212,6 +222,31 @@ void memory_row(const char* board, std::ostream& text, nlohmann::json& rows) {
 }
 
 }  // namespace
+
+BackendScenario search_backend_scenario(const std::string& scenario_name, int instances,
+                                        std::size_t max_cases) {
+    BackendScenario out;
+    out.name = "search_" + scenario_name;
+    const Params params;
+    auto search = std::make_unique<BenchSearch>();
+    auto corr = std::make_unique<corridor::Corridor<64>>();
+    if (search->configure(search::SearchConfig::from_params(params)) != Status::kOk) return out;
+    for (const Scenario& scenario : kScenarios) {
+        if (scenario_name != scenario.name) continue;
+        ScenarioStats stats;
+        run_scenario(scenario, instances, *search, *corr,
+                     corridor::CorridorConfig::from_params(params), stats, &out);
+    }
+    // An even, deterministic subsample keeps the benchmark's size bounded.
+    if (out.cases.size() > max_cases) {
+        std::vector<BackendCase> kept;
+        for (std::size_t k = 0; k < max_cases; ++k) {
+            kept.push_back(out.cases[k * out.cases.size() / max_cases]);
+        }
+        out.cases = std::move(kept);
+    }
+    return out;
+}
 
 int run_search_suite(const SuiteArgs& args, nlohmann::json& rows) {
     int instances = 20;
