@@ -21,7 +21,9 @@
 #include "base/rng.hpp"
 #include "corridor/corridor.hpp"
 #include "corridor/corridor_check.hpp"
+#include "map/rolling_map.hpp"
 #include "params/params.hpp"
+#include "platform_linux/sim/render_world.hpp"
 #include "platform_linux/sim/target_motion.hpp"
 #include "platform_linux/sim/world.hpp"
 #include "search/grid_astar.hpp"
@@ -100,12 +102,13 @@ struct ScenarioStats {
 };
 
 using BenchSearch = search::KinodynamicSearch<20000, 20000>;
+using BenchMap = map::RollingMap<256, 32, 1024>;
 
 // Runs the queries of one scenario. When `collect` is given, every successful query also adds
 // its corridor, start and end state there: the back-end benchmark optimizes those.
 void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
                   corridor::Corridor<64>& corr, const corridor::CorridorConfig& corridor_config,
-                  ScenarioStats& stats, BackendScenario* collect = nullptr) {
+                  BenchMap& map, ScenarioStats& stats, BackendScenario* collect = nullptr) {
     using Clock = std::chrono::steady_clock;
     auto result = std::make_unique<search::SearchResult>();
     for (int instance = 0; instance < instances; ++instance) {
@@ -140,6 +143,28 @@ void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
         sim::WorldConfig world_config;
         world_config.start = samples[0].position.head<2>();
         const sim::World world = sim::World::generate(world_config, seed * 7 + 3, keep_out);
+        // The planner works on the world rendered into the occupancy map, fully known; paths
+        // and corridors are then checked against the exact world.
+        const Eigen::Vector3d middle(0.0, 0.0, 1.0);
+        // The map inflates by the vehicle radius, measured between voxel centres, so the
+        // clearance it guarantees from the true surfaces is that radius less half a voxel
+        // diagonal; paths and corridors are checked against the exact world with that clearance.
+        map::MapConfig map_config;
+        map_config.inflation_radius = world_config.inflation;
+        sim::WorldConfig check_config = world_config;
+        check_config.inflation =
+            world_config.inflation - 0.5 * std::sqrt(3.0) * map_config.resolution;
+        const sim::World truth(check_config, world.obstacles());
+        // Fully known inside the arena; outside it nothing is known, and nothing is free.
+        map_config.unknown_policy = map::UnknownPolicy::kOccupied;
+        map_config.ceiling_enabled = true;  // the world has a ceiling; the map must know it
+        map_config.ceiling_z = world_config.ceiling;
+        if (map.init(map_config, middle) != Status::kOk) return;
+        const Eigen::AlignedBox3d arena(
+            Eigen::Vector3d(-world_config.size_x / 2, -world_config.size_y / 2, 0.0),
+            Eigen::Vector3d(world_config.size_x / 2, world_config.size_y / 2,
+                            world_config.ceiling));
+        sim::render_world(world, arena, map);
         stats.placed_sum += world.placed();
         ++stats.worlds;
 
@@ -156,13 +181,14 @@ void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
             start.velocity = samples[j].velocity;
             const SampledFuture future(samples, now);
 
+            map.set_vehicle_position(start.position);
             const auto t0 = Clock::now();
-            search.plan(world, start, future, *result);
+            search.plan(map, start, future, *result);
             const auto t1 = Clock::now();
             bool corridor_ok = false;
             if (search::is_complete(result->status)) {
-                corridor_ok = corr.build(world, result->path, corridor_config) ==
-                              corridor::CorridorStatus::kOk;
+                corridor_ok =
+                    corr.build(map, result->path, corridor_config) == corridor::CorridorStatus::kOk;
             }
             const auto t2 = Clock::now();
             ++stats.queries;
@@ -176,12 +202,12 @@ void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
                     std::chrono::duration<double, std::milli>(t2 - t0).count());
             }
             if (!search::is_complete(result->status)) continue;
-            const bool valid = path_is_valid(world, *result, search.config());
+            const bool valid = path_is_valid(truth, *result, search.config());
             if (!valid) ++stats.invalid_paths;
             if (corridor_ok) {
-                corridor_ok =
-                    corridor::check_corridor(world, result->path, corr.cubes, corr.meetings, 0.01)
-                        .ok();
+                const corridor::CorridorCheck check =
+                    corridor::check_corridor(truth, result->path, corr.cubes, corr.meetings, 0.01);
+                corridor_ok = check.ok();
             }
             if (!corridor_ok) {
                 ++stats.corridor_failures;
@@ -234,8 +260,9 @@ BackendScenario search_backend_scenario(const std::string& scenario_name, int in
     for (const Scenario& scenario : kScenarios) {
         if (scenario_name != scenario.name) continue;
         ScenarioStats stats;
+        auto map = std::make_unique<BenchMap>();
         run_scenario(scenario, instances, *search, *corr,
-                     corridor::CorridorConfig::from_params(params), stats, &out);
+                     corridor::CorridorConfig::from_params(params), *map, stats, &out);
     }
     // An even, deterministic subsample keeps the benchmark's size bounded.
     if (out.cases.size() > max_cases) {
@@ -267,6 +294,7 @@ int run_search_suite(const SuiteArgs& args, nlohmann::json& rows) {
     const corridor::CorridorConfig corridor_config = corridor::CorridorConfig::from_params(params);
     auto search = std::make_unique<BenchSearch>();
     auto corr = std::make_unique<corridor::Corridor<64>>();
+    auto map = std::make_unique<BenchMap>();
     if (search->configure(config) != Status::kOk) {
         text << "search: invalid search configuration\n";
         return 1;
@@ -283,7 +311,7 @@ int run_search_suite(const SuiteArgs& args, nlohmann::json& rows) {
          << "   (times ms)\n";
     for (const Scenario& scenario : kScenarios) {
         ScenarioStats s;
-        run_scenario(scenario, instances, *search, *corr, corridor_config, s);
+        run_scenario(scenario, instances, *search, *corr, corridor_config, *map, s);
         const double q = std::max(1, s.queries);
         const double exp_max = s.expansions.empty()
                                    ? 0.0

@@ -144,16 +144,23 @@ bool World::is_box_free(const Eigen::AlignedBox3d& box) const {
             const std::size_t b = static_cast<std::size_t>(y) * buckets_x_ + x;
             for (std::uint32_t k = bucket_start_[b]; k < bucket_start_[b + 1]; ++k) {
                 const Obstacle& o = obstacles_[bucket_items_[k]];
-                if (lo.z() > o.height + inflation) continue;
-                const double reach = o.radius + inflation;
+                // Exact clearance: the obstacle grown by a sphere of the vehicle's radius
+                // (rounded edges and corners), as the map's spherical inflation does.
+                const double gz = std::max(lo.z() - o.height, 0.0);
+                if (gz > inflation) continue;
                 // Per-axis distance from the obstacle's centre to the box footprint.
                 const double dx = std::max({lo.x() - o.center.x(), o.center.x() - hi.x(), 0.0});
                 const double dy = std::max({lo.y() - o.center.y(), o.center.y() - hi.y(), 0.0});
+                double horizontal_sq = 0.0;
                 if (o.shape == ObstacleShape::kCylinder) {
-                    if (dx * dx + dy * dy <= reach * reach) return false;
-                } else if (dx <= reach && dy <= reach) {
-                    return false;
+                    const double gap = std::max(std::sqrt(dx * dx + dy * dy) - o.radius, 0.0);
+                    horizontal_sq = gap * gap;
+                } else {
+                    const double gx = std::max(dx - o.radius, 0.0);
+                    const double gy = std::max(dy - o.radius, 0.0);
+                    horizontal_sq = gx * gx + gy * gy;
                 }
+                if (horizontal_sq + gz * gz <= inflation * inflation) return false;
             }
         }
     }

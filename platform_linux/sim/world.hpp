@@ -3,10 +3,10 @@
 // 1.5-3 m) standing on the ground. A minimum gap between obstacles keeps it traversable.
 //
 // The world is also an analytic map::OccupancyQuery: obstacles are inflated by the vehicle
-// radius (a cylinder of radius r + R and height h + R; a box grown by R on every side, i.e. a
-// conservative superset of the Minkowski sum), the ground and the ceiling bound z to
-// [R, ceiling - R], and nothing outside the arena is free. is_box_free is exact for these
-// inflated shapes; both queries look only at the obstacles of a coarse 2-D bucket grid.
+// radius R exactly (the Minkowski sum with a sphere: rounded edges and corners, like the
+// map's spherical inflation), the ground and the ceiling bound z to [R, ceiling - R], and
+// nothing outside the arena is free. is_box_free is exact for these shapes; both queries look
+// only at the obstacles of a coarse 2-D bucket grid.
 #pragma once
 
 #include <Eigen/Core>
