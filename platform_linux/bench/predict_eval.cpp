@@ -132,11 +132,4 @@ double truth_cv_error(const std::vector<Mission>& missions, std::size_t window) 
     return count ? sum / static_cast<double>(count) : 0.0;
 }
 
-double percentile(std::vector<double> values, double q) {
-    if (values.empty()) return 0.0;
-    std::sort(values.begin(), values.end());
-    const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
-    return values[std::min(values.size() - 1, rank == 0 ? 0 : rank - 1)];
-}
-
 }  // namespace kestrel::bench

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "platform_linux/sim/target_motion.hpp"
 #include "predict/prediction_method.hpp"
 
@@ -59,7 +60,5 @@ MethodResult evaluate(const MethodSpec& spec, const predict::PredictorConfig& co
 // Reference, not a predictor: the true position and velocity extrapolated at constant velocity.
 // What is left is the target's own manoeuvring over the horizon, which no method can know.
 double truth_cv_error(const std::vector<Mission>& missions, std::size_t window);
-
-double percentile(std::vector<double> values, double q);
 
 }  // namespace kestrel::bench

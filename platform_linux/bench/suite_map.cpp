@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "base/rng.hpp"
+#include "bench_stats.hpp"
 #include "board_config.hpp"
 #include "map/rolling_map.hpp"
 
@@ -26,13 +27,6 @@ constexpr int kHeight = 480;
 const map::PinholeIntrinsics kIntrinsics{385.3, 385.3, 319.4, 241.1};
 
 using Clock = std::chrono::steady_clock;
-
-double percentile(std::vector<double> v, double q) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    const auto i = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
-    return v[i];
-}
 
 Eigen::Isometry3d forward_camera() {
     Eigen::Matrix3d r;
@@ -224,13 +218,7 @@ nlohmann::json run_board(const BoardRow& b, const char* scene, const Frames& fra
 
 int run_map_suite(const SuiteArgs& args, nlohmann::json& rows) {
     bool quick = false;
-    for (const std::string& flag : args.extra) {
-        if (flag != "--quick") {
-            *args.text << "map: unknown flag " << flag << " (flags: --quick)\n";
-            return 2;
-        }
-        quick = true;
-    }
+    if (!parse_quick_flag(args, "map", quick)) return 2;
     std::ostream& text = *args.text;
     // The boards' capacities (boards/*/board_config.hpp); this build's board is checked below.
     using BigMap = map::RollingMap<256, 32, 80000>;    // sitl_x86_64, jetson_orin_nx

@@ -32,13 +32,7 @@ bool table_one_config(std::ostream& text, predict::PredictorConfig& config) {
 
 int run_predict_suite(const SuiteArgs& args, nlohmann::json& rows) {
     bool quick = false;
-    for (const std::string& flag : args.extra) {
-        if (flag != "--quick") {
-            *args.text << "predict: unknown flag " << flag << " (flags: --quick)\n";
-            return 2;
-        }
-        quick = true;
-    }
+    if (!parse_quick_flag(args, "predict", quick)) return 2;
     std::ostream& text = *args.text;
     predict::PredictorConfig common;
     if (!table_one_config(text, common)) return 1;

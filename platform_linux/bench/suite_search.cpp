@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "base/rng.hpp"
+#include "bench_stats.hpp"
 #include "corridor/corridor.hpp"
 #include "corridor/corridor_check.hpp"
 #include "map/rolling_map.hpp"
@@ -69,13 +70,6 @@ class SampledFuture final : public search::TargetFuture {
     const std::vector<sim::TargetSample>& samples_;
     double now_;
 };
-
-double percentile(std::vector<double> v, double q) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    const auto i = static_cast<std::size_t>(std::min(q * double(v.size()), double(v.size() - 1)));
-    return v[i];
-}
 
 // Dense re-check of a search path: free at 5 ms steps, |v| and |a| within limits.
 bool path_is_valid(const map::OccupancyQuery& map, const search::SearchResult& r,
