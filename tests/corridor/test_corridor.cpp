@@ -13,18 +13,7 @@
 namespace kestrel::corridor {
 namespace {
 
-class Line final : public PathCurve {
-  public:
-    Line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double speed)
-        : a_(a), b_(b), speed_(speed) {}
-    double duration() const override { return (b_ - a_).norm() / speed_; }
-    Eigen::Vector3d position(double t) const override { return a_ + (b_ - a_) * (t / duration()); }
-    double speed_bound() const override { return speed_; }
-
-  private:
-    Eigen::Vector3d a_, b_;
-    double speed_;
-};
+using test::Line;
 
 void expect_growth_bounded(const IVector<Eigen::AlignedBox3d>& cubes, const CorridorConfig& c) {
     for (const auto& box : cubes) {

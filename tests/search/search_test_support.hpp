@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "corridor/path_curve.hpp"
 #include "platform_linux/sim/world.hpp"
 #include "search/search_config.hpp"
 #include "search/search_types.hpp"
@@ -81,5 +82,19 @@ inline PathCheck check_path(const map::OccupancyQuery& map, const search::Kinody
     }
     return c;
 }
+
+// A straight path at constant speed, for corridor and path-repair tests.
+class Line final : public corridor::PathCurve {
+  public:
+    Line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double speed)
+        : a_(a), b_(b), speed_(speed) {}
+    double duration() const override { return (b_ - a_).norm() / speed_; }
+    Eigen::Vector3d position(double t) const override { return a_ + (b_ - a_) * (t / duration()); }
+    double speed_bound() const override { return speed_; }
+
+  private:
+    Eigen::Vector3d a_, b_;
+    double speed_;
+};
 
 }  // namespace kestrel::test

@@ -154,19 +154,7 @@ TEST(GridAStar, OccupiedEndsAreReported) {
               GridStatus::kInvalidInput);
 }
 
-// A straight predicted path at constant speed.
-class Line final : public corridor::PathCurve {
-  public:
-    Line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double speed)
-        : a_(a), b_(b), speed_(speed) {}
-    double duration() const override { return (b_ - a_).norm() / speed_; }
-    Eigen::Vector3d position(double t) const override { return a_ + (b_ - a_) * (t / duration()); }
-    double speed_bound() const override { return speed_; }
-
-  private:
-    Eigen::Vector3d a_, b_;
-    double speed_;
-};
+using test::Line;
 
 TEST(PathRepair, BridgesObstaclesWithGridPathsAndKeepsFreeParts) {
     sim::Obstacle pillar;
