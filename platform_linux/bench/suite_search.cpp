@@ -34,12 +34,8 @@ namespace kestrel::bench {
 
 namespace {
 
-struct Scenario {
-    const char* name;
-    double mean_speed;
-    double max_speed;
-};
-const Scenario kScenarios[] = {{"simple", 1.2, 2.3}, {"medium", 1.5, 2.9}, {"hard", 2.1, 3.9}};
+using Scenario = sim::TargetScenario;
+constexpr const auto& kScenarios = sim::kTargetScenarios;
 
 constexpr double kMissionSeconds = 22.0;
 constexpr double kQueryStep = 0.05;

@@ -24,6 +24,16 @@ struct TargetMotionConfig {
     double step_s = 0.01;            // integration step; samples are taken on this grid
 };
 
+// The paper's Table II target scenarios (mean / max speed), shared by benchmarks, tests and the
+// simulator.
+struct TargetScenario {
+    const char* name;
+    double mean_speed;
+    double max_speed;
+};
+inline constexpr TargetScenario kTargetScenarios[] = {
+    {"simple", 1.2, 2.3}, {"medium", 1.5, 2.9}, {"hard", 2.1, 3.9}};
+
 struct TargetSample {
     double t = 0.0;
     Eigen::Vector3d position = Eigen::Vector3d::Zero();

@@ -7,14 +7,8 @@
 namespace kestrel::sim {
 namespace {
 
-struct Scenario {
-    const char* name;
-    double mean_speed;
-    double max_speed;
-};
-
-// The simulator's three scenarios (paper Table II).
-const Scenario kScenarios[] = {{"simple", 1.2, 2.3}, {"medium", 1.5, 2.9}, {"hard", 2.1, 3.9}};
+using Scenario = TargetScenario;
+constexpr const auto& kScenarios = kTargetScenarios;
 
 TEST(TargetMotion, RespectsSpeedAndAccelerationBoundsWithContinuousVelocity) {
     for (const Scenario& s : kScenarios) {
