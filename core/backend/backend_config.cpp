@@ -13,6 +13,9 @@ BackendConfig BackendConfig::from_params(const Params& params) {
     c.speed_penalty_weight = params.backend_speed_penalty_weight;
     c.accel_penalty_weight = params.backend_accel_penalty_weight;
     c.penalty_limit_scale = params.backend_penalty_limit_scale;
+    c.corridor_penalty_weight = params.backend_corridor_penalty_weight;
+    c.corridor_margin_m = params.backend_corridor_margin_m;
+    c.samples_per_piece = params.backend_samples_per_piece;
     c.initial_speed_fraction = params.backend_initial_speed_fraction;
     c.max_iterations = params.backend_max_iterations;
     c.max_evaluations = params.backend_max_evaluations;
@@ -36,14 +39,15 @@ Status BackendConfig::validate() const {
     const bool ok = positive(max_speed) && positive(max_accel) && non_negative(time_weight) &&
                     positive(barrier_weight) && non_negative(speed_penalty_weight) &&
                     non_negative(accel_penalty_weight) && positive(penalty_limit_scale) &&
-                    penalty_limit_scale <= 1.0 && positive(initial_speed_fraction) &&
-                    initial_speed_fraction <= 1.0 && max_iterations >= 1 && max_evaluations >= 1 &&
-                    line_search_trials >= 1 && positive(max_step) &&
-                    non_negative(gradient_tolerance) && non_negative(decrease_tolerance) &&
-                    split_rounds >= 0 && positive(sample_step_s) && sample_step_s <= 0.01 &&
-                    max_samples >= 2 && non_negative(speed_tolerance) &&
-                    non_negative(accel_tolerance) && non_negative(corridor_tolerance_m) &&
-                    non_negative(boundary_tolerance);
+                    penalty_limit_scale <= 1.0 && non_negative(corridor_penalty_weight) &&
+                    non_negative(corridor_margin_m) && samples_per_piece >= 1 &&
+                    positive(initial_speed_fraction) && initial_speed_fraction <= 1.0 &&
+                    max_iterations >= 1 && max_evaluations >= 1 && line_search_trials >= 1 &&
+                    positive(max_step) && non_negative(gradient_tolerance) &&
+                    non_negative(decrease_tolerance) && split_rounds >= 0 &&
+                    positive(sample_step_s) && sample_step_s <= 0.01 && max_samples >= 2 &&
+                    non_negative(speed_tolerance) && non_negative(accel_tolerance) &&
+                    non_negative(corridor_tolerance_m) && non_negative(boundary_tolerance);
     return ok ? Status::kOk : Status::kInvalidArgument;
 }
 

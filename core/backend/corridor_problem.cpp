@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace kestrel::backend {
 
@@ -15,10 +16,38 @@ Eigen::Vector3d clamp_inside(const Eigen::Vector3d& p, const Eigen::AlignedBox3d
     return p.cwiseMax(box.min() + margin).cwiseMin(box.max() - margin);
 }
 
+// Gauss-Seidel sweeps of the initial guess's taut string.
+constexpr int kTautStringSweeps = 8;
+// Samples of the Hermite initial guess's curve.
+constexpr int kHermiteSamples = 64;
 // Smallest duration the initial guess gives a piece (a zero-length piece still needs time).
 constexpr double kMinInitialDuration = 0.05;
-// The initial durations are stretched at most this much towards the J_S + time optimum.
-constexpr double kMaxInitialStretch = 10.0;
+
+// Durations of the pieces through layout's waypoints: length / speed, the speed going linearly
+// from |v_start| to |v_end| along the length and never below initial_speed_fraction * v_max.
+void durations_from_speed_profile(const BackendConfig& config, const traj::KinematicState& start,
+                                  const traj::KinematicState& end, PieceLayout& layout) {
+    const std::size_t m = layout.pieces;
+    const auto from = [&](std::size_t i) -> const Eigen::Vector3d& {
+        return i == 0 ? start.p : layout.waypoints[i - 1];
+    };
+    const auto to = [&](std::size_t i) -> const Eigen::Vector3d& {
+        return i + 1 == m ? end.p : layout.waypoints[i];
+    };
+    double length = 0.0;
+    for (std::size_t i = 0; i < m; ++i) length += (to(i) - from(i)).norm();
+    const double floor_speed = config.initial_speed_fraction * config.max_speed;
+    const double v0 = std::min(start.v.norm(), config.max_speed);
+    const double v1 = std::min(end.v.norm(), config.max_speed);
+    double travelled = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {
+        const double piece_length = (to(i) - from(i)).norm();
+        const double share = length > 0.0 ? (travelled + 0.5 * piece_length) / length : 0.5;
+        const double speed = std::max(floor_speed, v0 + share * (v1 - v0));
+        layout.durations[i] = std::max(kMinInitialDuration, piece_length / speed);
+        travelled += piece_length;
+    }
+}
 
 }  // namespace
 
@@ -55,26 +84,66 @@ void initial_guess(const BackendConfig& config, const IVector<Eigen::AlignedBox3
     for (std::size_t i = 0; i + 1 < m; ++i) {
         layout.waypoints[i] = corridor[i].intersection(corridor[i + 1]).center();
     }
-    const double speed = config.initial_speed_fraction * config.max_speed;
-    for (std::size_t i = 0; i < m; ++i) {
-        const Eigen::Vector3d& from = i == 0 ? start.p : layout.waypoints[i - 1];
-        const Eigen::Vector3d& to = i + 1 == m ? end.p : layout.waypoints[i];
-        layout.durations[i] = std::max(kMinInitialDuration, (to - from).norm() / speed);
+    // Pull the waypoints towards a taut string through the overlaps: sweeps of "midpoint of
+    // the neighbours, kept strictly inside the overlap" (fewer needless turns to start from).
+    for (int sweep = 0; sweep < kTautStringSweeps; ++sweep) {
+        for (std::size_t i = 0; i + 1 < m; ++i) {
+            const Eigen::Vector3d& before = i == 0 ? start.p : layout.waypoints[i - 1];
+            const Eigen::Vector3d& after = i + 2 == m ? end.p : layout.waypoints[i + 1];
+            layout.waypoints[i] =
+                clamp_inside(0.5 * (before + after), corridor[i].intersection(corridor[i + 1]));
+        }
     }
+    durations_from_speed_profile(config, start, end, layout);
 }
 
-void stretch_initial_durations(const BackendConfig& config, const traj::KinematicState& start,
-                               const traj::KinematicState& end, MinimumJerk& solver,
-                               PieceLayout& layout) {
-    if (!(config.time_weight > 0.0)) return;
-    if (!solver.solve(start, end, layout.waypoints, layout.durations, layout.pieces)) return;
-    double total = 0.0;
-    for (std::size_t i = 0; i < layout.pieces; ++i) total += layout.durations[i];
-    const double energy = solver.jerk_energy();
-    const double stretch = std::pow(5.0 * energy / (config.time_weight * total), 1.0 / 6.0);
-    if (!std::isfinite(stretch) || stretch <= 1.0) return;
-    const double alpha = std::min(stretch, kMaxInitialStretch);
-    for (std::size_t i = 0; i < layout.pieces; ++i) layout.durations[i] *= alpha;
+void hermite_initial_guess(const BackendConfig& config,
+                           const IVector<Eigen::AlignedBox3d>& corridor,
+                           const traj::KinematicState& start, const traj::KinematicState& end,
+                           PieceLayout& layout) {
+    const std::size_t m = corridor.size();
+    layout.pieces = m;
+    for (std::size_t i = 0; i < m; ++i) layout.boxes[i] = corridor[i];
+    const double speed = std::max(config.initial_speed_fraction * config.max_speed,
+                                  0.5 * (start.v.norm() + end.v.norm()));
+    const double total = std::max(kMinInitialDuration, (end.p - start.p).norm() / speed);
+    // Cubic Hermite curve h(s), s in [0, 1], with h' = v T at the ends.
+    const Eigen::Vector3d m0 = total * start.v;
+    const Eigen::Vector3d m1 = total * end.v;
+    const auto curve = [&](double u) {
+        const double u2 = u * u;
+        const double u3 = u2 * u;
+        return (2.0 * u3 - 3.0 * u2 + 1.0) * start.p + (u3 - 2.0 * u2 + u) * m0 +
+               (-2.0 * u3 + 3.0 * u2) * end.p + (u3 - u2) * m1;
+    };
+    // Each waypoint: the curve's sample nearest its overlap (the middle of the run of samples
+    // inside it), searching forward from the previous waypoint's sample.
+    double previous_s = 0.0;
+    int first = 0;
+    for (std::size_t i = 0; i + 1 < m; ++i) {
+        const Eigen::AlignedBox3d overlap = corridor[i].intersection(corridor[i + 1]);
+        double best_distance = std::numeric_limits<double>::infinity();
+        int best_first = first;
+        int best_last = first;
+        for (int k = first; k <= kHermiteSamples; ++k) {
+            const double u = static_cast<double>(k) / kHermiteSamples;
+            const double distance = overlap.exteriorDistance(curve(u));
+            if (distance < best_distance) {
+                best_distance = distance;
+                best_first = k;
+                best_last = k;
+            } else if (distance == best_distance && best_last == k - 1) {
+                best_last = k;
+            }
+        }
+        const int k = (best_first + best_last) / 2;
+        const double u = static_cast<double>(k) / kHermiteSamples;
+        layout.waypoints[i] = clamp_inside(curve(u), overlap);
+        layout.durations[i] = std::max(kMinInitialDuration, (u - previous_s) * total);
+        previous_s = u;
+        first = k;
+    }
+    layout.durations[m - 1] = std::max(kMinInitialDuration, (1.0 - previous_s) * total);
 }
 
 std::size_t mark_pieces_to_split(const traj::TrajectoryView& trajectory,

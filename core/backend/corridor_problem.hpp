@@ -1,7 +1,7 @@
-// The corridor side of the back-end: input checks, the initial guess (one piece per cube,
-// waypoints at the centres of consecutive cubes' overlaps, durations from a speed well under
-// v_max) and the splitting procedure (a piece that leaves its cube or breaks a limit is cut in
-// two at its middle time, with the new waypoint inside that cube).
+// The corridor side of the back-end: input checks, the initial guesses (one piece per cube,
+// waypoints in consecutive cubes' overlaps: a taut string, or where a Hermite curve between the
+// boundary states passes them) and the splitting procedure (a piece that leaves its cube or breaks
+// a limit is cut in two at its middle time, with the new waypoint inside that cube).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -30,17 +30,19 @@ BadInput check_inputs(const BackendConfig& config, const IVector<Eigen::AlignedB
                       const traj::KinematicState& start, const traj::KinematicState& end,
                       std::size_t max_pieces);
 
-// Fills `layout` with one piece per cube (the corridor must have passed check_inputs).
+// Fills `layout` with one piece per cube (the corridor must have passed check_inputs):
+// waypoints from the overlap centres pulled towards a taut string, durations from a speed going
+// from |v_start| to |v_end|, at least initial_speed_fraction * v_max.
 void initial_guess(const BackendConfig& config, const IVector<Eigen::AlignedBox3d>& corridor,
                    const traj::KinematicState& start, const traj::KinematicState& end,
                    PieceLayout& layout);
 
-// Stretches all durations by one factor alpha >= 1 towards the minimum of J_S + rho_t sum T
-// along T -> alpha T (J_S scales as alpha^-5 for boundary states at rest, so alpha =
-// (5 J_S / (rho_t sum T))^(1/6)), capped at 10. One extra linear solve.
-void stretch_initial_durations(const BackendConfig& config, const traj::KinematicState& start,
-                               const traj::KinematicState& end, MinimumJerk& solver,
-                               PieceLayout& layout);
+// The other initial guess: waypoints where the cubic Hermite curve between the boundary states
+// (over distance / speed) passes each overlap, durations from its time.
+void hermite_initial_guess(const BackendConfig& config,
+                           const IVector<Eigen::AlignedBox3d>& corridor,
+                           const traj::KinematicState& start, const traj::KinematicState& end,
+                           PieceLayout& layout);
 
 // Samples each piece of `trajectory` (whose pieces match `layout`) and flags those leaving their
 // cube or exceeding v_max / a_max. Returns the number flagged; `samples` counts the work.

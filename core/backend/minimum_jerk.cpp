@@ -132,29 +132,35 @@ double MinimumJerk::jerk_energy() const {
     return energy;
 }
 
-double MinimumJerk::jerk_energy_gradient(Eigen::Vector3d* grad_waypoints, double* grad_durations) {
+void MinimumJerk::clear_coefficient_gradient() {
+    for (std::size_t k = 0; k < 18 * pieces_; ++k) buffers_.adjoint[k] = 0.0;
+}
+
+double MinimumJerk::add_jerk_energy_partials(double* grad_durations) {
     KESTREL_CHECK(pieces_ > 0);
-    const std::size_t m = pieces_;
-    double* g = buffers_.adjoint;
-    // Explicit partials of the energy: dK/dc into the adjoint buffer, dK/dT into grad_durations.
-    for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t i = 0; i < pieces_; ++i) {
         const Eigen::Map<const RowCoefficients> c(buffers_.coeffs + 18 * i);
-        Eigen::Map<RowCoefficients> gc(g + 18 * i);
+        Eigen::Map<RowCoefficients> gc(buffers_.adjoint + 18 * i);
         const double t1 = buffers_.durations[i];
         const double t2 = t1 * t1;
         const double t3 = t2 * t1;
         const double t4 = t3 * t1;
         const double t5 = t4 * t1;
-        gc.topRows<3>().setZero();
-        gc.row(3) = 72.0 * c.row(3) * t1 + 144.0 * c.row(4) * t2 + 240.0 * c.row(5) * t3;
-        gc.row(4) = 144.0 * c.row(3) * t2 + 384.0 * c.row(4) * t3 + 720.0 * c.row(5) * t4;
-        gc.row(5) = 240.0 * c.row(3) * t3 + 720.0 * c.row(4) * t4 + 1440.0 * c.row(5) * t5;
-        grad_durations[i] =
+        gc.row(3) += 72.0 * c.row(3) * t1 + 144.0 * c.row(4) * t2 + 240.0 * c.row(5) * t3;
+        gc.row(4) += 144.0 * c.row(3) * t2 + 384.0 * c.row(4) * t3 + 720.0 * c.row(5) * t4;
+        gc.row(5) += 240.0 * c.row(3) * t3 + 720.0 * c.row(4) * t4 + 1440.0 * c.row(5) * t5;
+        grad_durations[i] +=
             36.0 * c.row(3).squaredNorm() + 288.0 * c.row(3).dot(c.row(4)) * t1 +
             576.0 * c.row(4).squaredNorm() * t2 + 720.0 * c.row(3).dot(c.row(5)) * t2 +
             2880.0 * c.row(4).dot(c.row(5)) * t3 + 3600.0 * c.row(5).squaredNorm() * t4;
     }
-    const double energy = jerk_energy();
+    return jerk_energy();
+}
+
+void MinimumJerk::propagate_gradient(Eigen::Vector3d* grad_waypoints, double* grad_durations) {
+    KESTREL_CHECK(pieces_ > 0);
+    const std::size_t m = pieces_;
+    double* g = buffers_.adjoint;
     lu_.solve_transposed(g);  // g is now the adjoint G = A^-T dK/dc
     const auto adjoint_row = [g](std::size_t r) {
         return Eigen::Map<const Eigen::RowVector3d>(g + 3 * r);
@@ -191,6 +197,14 @@ double MinimumJerk::jerk_energy_gradient(Eigen::Vector3d* grad_waypoints, double
         }
         grad_durations[i] -= through_system;
     }
+}
+
+double MinimumJerk::jerk_energy_gradient(Eigen::Vector3d* grad_waypoints, double* grad_durations) {
+    KESTREL_CHECK(pieces_ > 0);
+    clear_coefficient_gradient();
+    for (std::size_t i = 0; i < pieces_; ++i) grad_durations[i] = 0.0;
+    const double energy = add_jerk_energy_partials(grad_durations);
+    propagate_gradient(grad_waypoints, grad_durations);
     return energy;
 }
 

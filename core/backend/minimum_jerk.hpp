@@ -4,8 +4,11 @@
 // For fixed waypoints q_1..q_{M-1} and durations T_1..T_M, the jerk-energy minimizer with start
 // (p, v, a) and end (p, v, a) is quintic on every piece and C4 at the interior waypoints
 // (Wang et al., ICRA 2021). Those conditions form one 6M x 6M banded linear system A(T) c = b(q),
-// shared by x, y and z and solved in O(M). The gradient uses the adjoint G = A^-T dK/dc:
-// dJ/dq_i = G(row of q_i) and dJ/dT_i = dK/dT_i - G . (dA/dT_i c).
+// shared by x, y and z and solved in O(M). The gradient of any cost K(c, T) uses the adjoint
+// G = A^-T dK/dc: dK/dq_i = G(row of q_i) and dK/dT_i = (explicit dK/dT_i) - G . (dA/dT_i c).
+// Every cost term adds its dK/dc into one buffer, so one transposed solve serves them all:
+//   clear_coefficient_gradient(); add_jerk_energy_partials(gT); <other terms add to
+//   coefficient_gradient() and gT>; propagate_gradient(gq, gT);
 #pragma once
 
 #include <Eigen/Core>
@@ -58,10 +61,24 @@ class MinimumJerk {
     traj::PieceCoefficients coefficients(std::size_t i) const;
     traj::PolynomialPiece piece(std::size_t i) const;
 
+    // Row-major 6 x 3 coefficients of piece i (row k: t^k; columns x, y, z), 18 doubles.
+    const double* coefficient_data(std::size_t i) const { return buffers_.coeffs + 18 * i; }
+
     // Sum over pieces of the integral of |p'''(t)|^2.
     double jerk_energy() const;
-    // The jerk energy, its gradient with respect to the interior waypoints (pieces - 1 entries)
-    // and the durations (pieces entries), written (not added) to the outputs.
+
+    // dK/dc of the current solution, same layout as the coefficients (piece i at 18 i).
+    double* coefficient_gradient(std::size_t i) { return buffers_.adjoint + 18 * i; }
+    void clear_coefficient_gradient();
+    // Adds the jerk energy's dK/dc to coefficient_gradient() and its explicit dK/dT_i to
+    // grad_durations[i]; returns the energy.
+    double add_jerk_energy_partials(double* grad_durations);
+    // One transposed banded solve: maps the accumulated dK/dc to dK/dq (written, pieces - 1
+    // entries) and adds the part of dK/dT that goes through the system to grad_durations
+    // (pieces entries, holding the explicit partials). Consumes coefficient_gradient().
+    void propagate_gradient(Eigen::Vector3d* grad_waypoints, double* grad_durations);
+
+    // The jerk energy and its full gradient, written (not added) to the outputs.
     double jerk_energy_gradient(Eigen::Vector3d* grad_waypoints, double* grad_durations);
 
   private:

@@ -65,58 +65,16 @@ double SpatialTemporalCost::barrier(Eigen::Vector3d* grad_waypoints) const {
     return weights_.barrier * sum;
 }
 
-double SpatialTemporalCost::penalties(Eigen::Vector3d* grad_waypoints, double* grad_durations,
-                                      CostTerms& terms) const {
-    const Eigen::Vector3d* q = buffers_.waypoints;
-    const double* t = buffers_.durations;
-    const std::size_t w = pieces_ - 1;
-    // Position of point k = 0..M (0 is the start, M the end); gradients only for interior ones.
-    const auto point = [&](std::size_t k) -> const Eigen::Vector3d& {
-        return k == 0 ? start_->p : (k == pieces_ ? end_->p : q[k - 1]);
-    };
-    const auto add_grad = [&](std::size_t k, const Eigen::Vector3d& g) {
-        if (k >= 1 && k <= w) grad_waypoints[k - 1] += g;
-    };
-    const double v_m2 = weights_.speed_limit * weights_.speed_limit;
-    const double a_m2 = weights_.accel_limit * weights_.accel_limit;
-    for (std::size_t k = 1; k <= w; ++k) {
-        // Durations of the pieces before (T_a) and after (T_b) point k.
-        const double ta = t[k - 1];
-        const double tb = t[k];
-        const double s = ta + tb;
-        const Eigen::Vector3d& prev = point(k - 1);
-        const Eigen::Vector3d& here = point(k);
-        const Eigen::Vector3d& next = point(k + 1);
-
-        const Eigen::Vector3d v = (next - prev) / s;
-        const double v_excess = v.squaredNorm() - v_m2;
-        if (v_excess > 0.0 && weights_.speed > 0.0) {
-            terms.speed += weights_.speed * v_excess * v_excess * v_excess;
-            // d/dv of rho l(|v|^2 - v_m^2) = rho 3 excess^2 2 v.
-            const Eigen::Vector3d dv = weights_.speed * 6.0 * v_excess * v_excess * v;
-            add_grad(k + 1, dv / s);
-            add_grad(k - 1, -dv / s);
-            const double dt = -dv.dot(v) / s;
-            grad_durations[k - 1] += dt;
-            grad_durations[k] += dt;
-        }
-
-        const Eigen::Vector3d forward = (next - here) / tb;
-        const Eigen::Vector3d backward = (here - prev) / ta;
-        const Eigen::Vector3d a = 2.0 * (forward - backward) / s;
-        const double a_excess = a.squaredNorm() - a_m2;
-        if (a_excess > 0.0 && weights_.accel > 0.0) {
-            terms.accel += weights_.accel * a_excess * a_excess * a_excess;
-            const Eigen::Vector3d da = weights_.accel * 6.0 * a_excess * a_excess * a;
-            add_grad(k + 1, da * (2.0 / (s * tb)));
-            add_grad(k, -da * (2.0 / s) * (1.0 / tb + 1.0 / ta));
-            add_grad(k - 1, da * (2.0 / (s * ta)));
-            const double common = -da.dot(a) / s;
-            grad_durations[k] += common - da.dot(forward) * (2.0 / (s * tb));
-            grad_durations[k - 1] += common + da.dot(backward) * (2.0 / (s * ta));
-        }
+void SpatialTemporalCost::penalties(CostTerms& terms) {
+    SampledPenaltyTerms sampled;
+    for (std::size_t i = 0; i < pieces_; ++i) {
+        add_sampled_penalties(solver_.coefficient_data(i), buffers_.durations[i], boxes_[i],
+                              weights_.penalty, solver_.coefficient_gradient(i),
+                              buffers_.grad_durations[i], sampled);
     }
-    return terms.speed + terms.accel;
+    terms.speed = sampled.speed;
+    terms.accel = sampled.accel;
+    terms.corridor = sampled.corridor;
 }
 
 double SpatialTemporalCost::evaluate(const double* x, double* gradient) {
@@ -131,17 +89,17 @@ double SpatialTemporalCost::evaluate(const double* x, double* gradient) {
     if (!solver_.solve(*start_, *end_, buffers_.waypoints, buffers_.durations, pieces_))
         return kInf;
     CostTerms terms;
-    // The solver writes the smoothness gradient; the explicit terms are added on top.
-    terms.smoothness =
-        solver_.jerk_energy_gradient(buffers_.grad_waypoints, buffers_.grad_durations);
+    // Every term's dK/dc and explicit dK/dT first, then one transposed solve maps dK/dc to the
+    // waypoints and durations; the barrier and time terms depend on q, T directly.
+    solver_.clear_coefficient_gradient();
+    for (std::size_t i = 0; i < pieces_; ++i) buffers_.grad_durations[i] = weights_.time;
+    terms.smoothness = solver_.add_jerk_energy_partials(buffers_.grad_durations);
+    penalties(terms);
+    solver_.propagate_gradient(buffers_.grad_waypoints, buffers_.grad_durations);
     terms.barrier = barrier(buffers_.grad_waypoints);
     if (!std::isfinite(terms.barrier)) return kInf;
     terms.time = 0.0;
-    for (std::size_t i = 0; i < pieces_; ++i) {
-        terms.time += weights_.time * buffers_.durations[i];
-        buffers_.grad_durations[i] += weights_.time;
-    }
-    penalties(buffers_.grad_waypoints, buffers_.grad_durations, terms);
+    for (std::size_t i = 0; i < pieces_; ++i) terms.time += weights_.time * buffers_.durations[i];
     const double total = terms.total();
     if (!std::isfinite(total)) return kInf;
     for (std::size_t i = 0; i < w; ++i) {

@@ -2,9 +2,10 @@
 // (Fast-Tracker Sect. IV-C, after Wang et al. ICRA 2021):
 //   J_S  jerk energy of the minimum-jerk trajectory through q with durations T(tau);
 //   J_F  -kappa * sum of ln(distance to each face) of the two cubes each waypoint must lie in;
-//   J_D  rho_t * sum T + rho_v * sum l(|v_i|^2 - v_m^2) + rho_a * sum l(|a_i|^2 - a_m^2), with
-//        v_i, a_i the finite-difference velocity and acceleration at waypoint i, l(x) =
-//        max(x, 0)^3, v_m and a_m the hard limits times penalty_limit_scale.
+//   J_D  rho_t * sum T plus the speed, acceleration and corridor penalties sampled along every
+//        piece (sampled_penalty.hpp; v_m and a_m are the hard limits times
+//        penalty_limit_scale).
+// All dK/dc go into one buffer mapped to dK/dq, dK/dT by one transposed solve (minimum_jerk.hpp).
 // Durations are T = tau^2/2 + tau + 1 for tau > 0 and 1 / (tau^2/2 - tau + 1) otherwise: C2,
 // positive and onto (0, inf), so the optimizer is unconstrained. Outside the barrier's domain
 // the cost is +inf, which the line search treats as a step too far.
@@ -14,6 +15,7 @@
 #include <cstddef>
 
 #include "backend/minimum_jerk.hpp"
+#include "backend/sampled_penalty.hpp"
 #include "traj/kinematic_state.hpp"
 
 namespace kestrel::backend {
@@ -23,12 +25,9 @@ double tau_from_duration(double duration);
 double duration_derivative(double tau);  // dT/dtau
 
 struct CostWeights {
-    double time = 100.0;       // rho_t
-    double barrier = 1.0;      // kappa
-    double speed = 1.0e4;      // rho_v
-    double accel = 1.0e4;      // rho_a
-    double speed_limit = 4.0;  // v_m in the penalty
-    double accel_limit = 4.5;  // a_m in the penalty
+    double time = 100.0;   // rho_t
+    double barrier = 1.0;  // kappa
+    SampledPenaltyWeights penalty;
 };
 
 struct CostTerms {
@@ -37,7 +36,8 @@ struct CostTerms {
     double time = 0.0;
     double speed = 0.0;
     double accel = 0.0;
-    double total() const { return smoothness + barrier + time + speed + accel; }
+    double corridor = 0.0;
+    double total() const { return smoothness + barrier + time + speed + accel + corridor; }
 };
 
 // The buffers a cost evaluation works in, pieces entries each (caller-owned).
@@ -73,8 +73,7 @@ class SpatialTemporalCost {
 
   private:
     double barrier(Eigen::Vector3d* grad_waypoints) const;
-    double penalties(Eigen::Vector3d* grad_waypoints, double* grad_durations,
-                     CostTerms& terms) const;
+    void penalties(CostTerms& terms);
 
     MinimumJerk& solver_;
     CostBuffers buffers_;

@@ -1,12 +1,13 @@
 // The spatial-temporal back-end (Fast-Tracker Sect. IV-C): from a corridor of overlapping cubes
 // and start / end states to a validated minimum-jerk-like trajectory, or a failure status.
 //
-//   1. one piece per cube; waypoints at the centres of the overlaps, durations from a speed
-//      well under v_max (the start decides the answer under a fixed budget);
+//   1. one piece per cube; two initial guesses (taut string through the overlaps, Hermite curve
+//      between the boundary states), each at its best duration scale, the cheaper kept
+//      (the start decides the answer under a fixed budget);
 //   2. L-BFGS on J_S + J_F + J_D (spatial_temporal_cost.hpp), a fixed budget per round;
-//   3. split pieces that leave their cube or break v_max / a_max, re-optimize from the current
-//      answer; at most split_rounds times;
-//   4. validate (trajectory_validator.hpp). Only a validated trajectory is written to `out`.
+//   3. validate (trajectory_validator.hpp); if rejected, split pieces that leave their cube or
+//      break v_max / a_max and re-optimize from the current answer, at most split_rounds times.
+//   Only a validated trajectory is written to `out`.
 //
 // The end state is the caller's: for tracking, the front-end path's end position and velocity
 // (the vehicle keeps moving with the target); for re-locating, rest or the predicted target
@@ -15,7 +16,9 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include "backend/backend_config.hpp"
 #include "backend/backend_status.hpp"
@@ -64,16 +67,17 @@ class TrajectoryOptimizer {
         }
         PieceLayout layout{boxes_.data(), waypoints_.data(), durations_.data(), flags_.data(),
                            MaxPieces};
-        initial_guess(config, corridor, start, end, layout);
-        stretch_initial_durations(config, start, end, solver_, layout);
 
         CostWeights weights;
         weights.time = config.time_weight;
         weights.barrier = config.barrier_weight;
-        weights.speed = config.speed_penalty_weight;
-        weights.accel = config.accel_penalty_weight;
-        weights.speed_limit = config.penalty_limit_scale * config.max_speed;
-        weights.accel_limit = config.penalty_limit_scale * config.max_accel;
+        weights.penalty.speed = config.speed_penalty_weight;
+        weights.penalty.accel = config.accel_penalty_weight;
+        weights.penalty.corridor = config.corridor_penalty_weight;
+        weights.penalty.speed_limit = config.penalty_limit_scale * config.max_speed;
+        weights.penalty.accel_limit = config.penalty_limit_scale * config.max_accel;
+        weights.penalty.corridor_margin = config.corridor_margin_m;
+        weights.penalty.samples_per_piece = config.samples_per_piece;
         SpatialTemporalCost cost(solver_,
                                  CostBuffers{eval_waypoints_.data(), eval_durations_.data(),
                                              grad_waypoints_.data(), grad_durations_.data()},
@@ -84,6 +88,8 @@ class TrajectoryOptimizer {
             return cost.evaluate(x.data(), gradient.data());
         };
 
+        choose_initial_guess(config, corridor, start, end, cost, layout, result.evaluations);
+        ValidationReport report;
         for (int round = 0;; ++round) {
             cost.set_problem(start, end, boxes_.data(), layout.pieces);
             x_.resize(static_cast<Eigen::Index>(cost.dimension()));
@@ -106,17 +112,18 @@ class TrajectoryOptimizer {
                 return result;
             }
             const traj::TrajectoryView view(pieces_.data(), layout.pieces);
-            if (round >= config.split_rounds) break;
+            report = validate_trajectory(view, corridor, map, start, end, config);
+            result.samples_checked += report.samples;
+            // Split only what validation rejects: a piece may leave its own cube inside the
+            // corridor union, and re-optimizing a valid answer was measured to spoil some.
+            if (report.ok() || round >= config.split_rounds) break;
             if (mark_pieces_to_split(view, config, layout, result.samples_checked) == 0) break;
             if (split_marked_pieces(view, layout) == 0) break;  // out of capacity
             ++result.split_rounds;
         }
 
         const traj::TrajectoryView view(pieces_.data(), layout.pieces);
-        const ValidationReport report =
-            validate_trajectory(view, corridor, map, start, end, config);
         result.pieces = static_cast<int>(layout.pieces);
-        result.samples_checked += report.samples;
         result.duration_s = view.duration();
         result.max_speed = report.max_speed;
         result.max_accel = report.max_accel;
@@ -137,6 +144,65 @@ class TrajectoryOptimizer {
     }
 
   private:
+    // Under a fixed budget the start decides the answer: of the initial durations times
+    // 2^(k/2), k = -4..4, keep those of least cost (one evaluation each).
+    // Two initial guesses (taut string, Hermite curve), each at its best duration scale; the
+    // one of least cost is left in `layout`.
+    void choose_initial_guess(const BackendConfig& config,
+                              const IVector<Eigen::AlignedBox3d>& corridor,
+                              const traj::KinematicState& start, const traj::KinematicState& end,
+                              SpatialTemporalCost& cost, PieceLayout& layout, int& evaluations) {
+        initial_guess(config, corridor, start, end, layout);
+        cost.set_problem(start, end, boxes_.data(), layout.pieces);
+        const double string_cost = scale_initial_durations(cost, layout, evaluations);
+        for (std::size_t i = 0; i < layout.pieces; ++i) {
+            saved_waypoints_[i] = layout.waypoints[i];
+            saved_durations_[i] = layout.durations[i];
+        }
+        hermite_initial_guess(config, corridor, start, end, layout);
+        const double hermite_cost = scale_initial_durations(cost, layout, evaluations);
+        if (hermite_cost <= string_cost) return;
+        for (std::size_t i = 0; i < layout.pieces; ++i) {
+            layout.waypoints[i] = saved_waypoints_[i];
+            layout.durations[i] = saved_durations_[i];
+        }
+    }
+
+    // Multiplies the durations by the power of sqrt(2) of least cost, walking from 1 up (at
+    // most kMaxUp steps) or else down (kMaxDown) while the cost falls; returns that cost.
+    double scale_initial_durations(SpatialTemporalCost& cost, PieceLayout& layout,
+                                   int& evaluations) {
+        constexpr int kMaxUp = 10;
+        constexpr int kMaxDown = 4;
+        const std::size_t m = layout.pieces;
+        for (std::size_t i = 0; i < m; ++i) base_durations_[i] = layout.durations[i];
+        x_.resize(static_cast<Eigen::Index>(cost.dimension()));
+        scan_gradient_.resize(x_.size());
+        const auto cost_at = [&](int k) {
+            const double scale = std::pow(2.0, 0.5 * k);
+            for (std::size_t i = 0; i < m; ++i) layout.durations[i] = scale * base_durations_[i];
+            cost.pack(layout.waypoints, layout.durations, x_.data());
+            ++evaluations;
+            const double value = cost.evaluate(x_.data(), scan_gradient_.data());
+            return std::isnan(value) ? std::numeric_limits<double>::infinity() : value;
+        };
+        int best_k = 0;
+        double best_cost = cost_at(0);
+        for (int direction : {1, -1}) {
+            const int steps = direction > 0 ? kMaxUp : kMaxDown;
+            for (int k = direction; std::abs(k) <= steps; k += direction) {
+                const double value = cost_at(k);
+                if (!(value < best_cost)) break;
+                best_cost = value;
+                best_k = k;
+            }
+            if (best_k != 0) break;
+        }
+        const double scale = std::pow(2.0, 0.5 * best_k);
+        for (std::size_t i = 0; i < m; ++i) layout.durations[i] = scale * base_durations_[i];
+        return best_cost;
+    }
+
     bool build_pieces(const traj::KinematicState& start, const traj::KinematicState& end,
                       std::size_t pieces) {
         if (!solver_.solve(start, end, waypoints_.data(), durations_.data(), pieces)) return false;
@@ -151,6 +217,10 @@ class TrajectoryOptimizer {
     std::array<Eigen::AlignedBox3d, MaxPieces> boxes_{};
     std::array<Eigen::Vector3d, MaxPieces> waypoints_{};
     std::array<double, MaxPieces> durations_{};
+    std::array<double, MaxPieces> base_durations_{};
+    std::array<Eigen::Vector3d, MaxPieces> saved_waypoints_{};
+    std::array<double, MaxPieces> saved_durations_{};
+    Vector scan_gradient_;
     std::array<bool, MaxPieces> flags_{};
     std::array<Eigen::Vector3d, MaxPieces> eval_waypoints_{};
     std::array<double, MaxPieces> eval_durations_{};

@@ -7,14 +7,20 @@
     X(double, backend_max_accel, 5.0, 0.1, 100.0, "a_max: acceleration bound |a|, m/s^2")          \
     X(double, backend_time_weight, 100.0, 0.0, 1.0e6, "rho_t on the total duration")               \
     X(double, backend_barrier_weight, 1.0, 1.0e-9, 1.0e3, "kappa of the waypoint log barrier J_F") \
-    X(double, backend_speed_penalty_weight, 1.0e4, 0.0, 1.0e9, "rho_v of the J_D speed term")      \
-    X(double, backend_accel_penalty_weight, 1.0e4, 0.0, 1.0e9, "rho_a of the J_D accel term")      \
+    X(double, backend_speed_penalty_weight, 100.0, 0.0, 1.0e9, "rho_v of the J_D speed term")      \
+    X(double, backend_accel_penalty_weight, 100.0, 0.0, 1.0e9, "rho_a of the J_D accel term")      \
     X(double, backend_penalty_limit_scale, 0.9, 0.1, 1.0,                                          \
       "J_D penalizes above this share of v_max and a_max (the margin the optimizer aims at)")      \
+    X(double, backend_corridor_penalty_weight, 1.0e5, 0.0, 1.0e12,                                 \
+      "rho_c of the sampled penalty on leaving a piece's cube")                                    \
+    X(double, backend_corridor_margin_m, 0.02, 0.0, 0.5,                                           \
+      "the corridor penalty acts on each cube shrunk by this (at most a quarter side)")            \
+    X(int, backend_samples_per_piece, 8, 1, 64,                                                    \
+      "K: penalty samples per piece (K + 1 points, trapezoid weights)")                            \
     X(double, backend_initial_speed_fraction, 0.5, 0.05, 1.0,                                      \
       "initial durations: waypoint distance / (this * v_max)")                                     \
     X(int, backend_max_iterations, 40, 1, 100000, "L-BFGS iteration budget per round")             \
-    X(int, backend_max_evaluations, 120, 1, 1000000, "L-BFGS cost-evaluation budget per round")    \
+    X(int, backend_max_evaluations, 200, 1, 1000000, "L-BFGS cost-evaluation budget per round")    \
     X(int, backend_line_search_trials, 12, 1, 100, "trial budget of one line search")              \
     X(double, backend_max_step, 1.0, 1.0e-3, 100.0,                                                \
       "largest change of any variable in one line-search trial (m, or time variable)")             \

@@ -1,6 +1,6 @@
 // The `backend` suite: the spatial-temporal back-end on sets of corridors. Scenarios are plain
-// data (cubes + boundary states), so the search benchmark's corridors can be fed in later
-// through evaluate_backend_scenario(); today the suite builds seeded synthetic ones.
+// data (cubes + boundary states): seeded synthetic ones, and the corridors the search
+// benchmark's queries produce (search_backend_scenario, suite_search.hpp).
 #pragma once
 
 #include <Eigen/Geometry>

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -39,6 +40,65 @@ TEST(DurationMap, PositiveInvertibleSmooth) {
     EXPECT_LT(duration_from_tau(-100.0), 2e-4);
 }
 
+// One piece's sampled penalties: dK/dc and the explicit dK/dT (weights and sample times) against
+// fourth-order central differences, with every term active on some samples.
+TEST(SampledPenalty, GradientMatchesCentralDifferences) {
+    Rng rng(7);
+    int active[3] = {0, 0, 0};
+    for (int trial = 0; trial < 60; ++trial) {
+        // Moderate magnitudes, so round-off of the differences stays far below the tolerance.
+        double c[18];
+        const double row_scale[6] = {1.0, 2.0, 1.5, 1.0, 0.5, 0.25};
+        for (int k = 0; k < 18; ++k) c[k] = row_scale[k / 3] * rng.uniform(-1.0, 1.0);
+        const double duration = rng.uniform(0.3, 1.5);
+        const Eigen::Vector3d half(rng.uniform(0.3, 1.5), rng.uniform(0.3, 1.5),
+                                   rng.uniform(0.3, 1.5));
+        const Eigen::AlignedBox3d cube(-half, half);
+        SampledPenaltyWeights w;
+        w.speed = rng.uniform(0.5, 5.0);
+        w.accel = rng.uniform(0.1, 1.0);
+        w.corridor = rng.uniform(1.0, 50.0);
+        w.speed_limit = rng.uniform(1.0, 3.0);
+        w.accel_limit = rng.uniform(2.0, 6.0);
+        w.corridor_margin = rng.uniform(0.0, 0.2);
+        w.samples_per_piece = 1 + static_cast<int>(rng.below(16));
+        // One term per trial: a large speed term would drown the corridor term's differences.
+        if (trial % 3 != 0) w.speed = 0.0;
+        if (trial % 3 != 1) w.accel = 0.0;
+        if (trial % 3 != 2) w.corridor = 0.0;
+        const auto value = [&](const double* coeffs, double t) {
+            double gc[18] = {};
+            double gt = 0.0;
+            SampledPenaltyTerms terms;
+            add_sampled_penalties(coeffs, t, cube, w, gc, gt, terms);
+            return terms.speed + terms.accel + terms.corridor;
+        };
+        double gc[18] = {};
+        double gt = 0.0;
+        SampledPenaltyTerms terms;
+        add_sampled_penalties(c, duration, cube, w, gc, gt, terms);
+        if (terms.speed > 0.0) ++active[0];
+        if (terms.accel > 0.0) ++active[1];
+        if (terms.corridor > 0.0) ++active[2];
+        const double h = 1e-4;
+        for (int k = 0; k <= 18; ++k) {
+            const auto at = [&](double shift) {
+                double shifted[18];
+                std::copy(c, c + 18, shifted);
+                if (k < 18) shifted[k] += shift;
+                return value(shifted, k < 18 ? duration : duration + shift);
+            };
+            const double fd = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
+            const double analytic = k < 18 ? gc[k] : gt;
+            EXPECT_LT(std::abs(fd - analytic), 1e-6 * std::max(1.0, std::abs(fd)))
+                << "trial " << trial << " k " << k << " fd " << fd << " analytic " << analytic;
+        }
+    }
+    EXPECT_GT(active[0], 10);
+    EXPECT_GT(active[1], 10);
+    EXPECT_GT(active[2], 10);
+}
+
 // Random corridors of boxes with waypoints inside both neighbours, fast enough that the speed
 // and acceleration penalties are active: every gradient entry against central differences.
 TEST(SpatialTemporalCost, GradientMatchesCentralDifferences) {
@@ -46,6 +106,7 @@ TEST(SpatialTemporalCost, GradientMatchesCentralDifferences) {
     Rng rng(21);
     int active_speed = 0;
     int active_accel = 0;
+    int active_corridor = 0;
     for (int trial = 0; trial < 40; ++trial) {
         const std::size_t m = 1 + static_cast<std::size_t>(rng.below(kPieces));
         Eigen::Vector3d centre = Eigen::Vector3d::Zero();
@@ -62,10 +123,13 @@ TEST(SpatialTemporalCost, GradientMatchesCentralDifferences) {
         CostWeights w;
         w.time = rng.uniform(1.0, 50.0);
         w.barrier = rng.uniform(0.001, 1.0);
-        w.speed = 10.0;
-        w.accel = 1.0;
-        w.speed_limit = 1.0;
-        w.accel_limit = 1.5;
+        w.penalty.speed = 10.0;
+        w.penalty.accel = 1.0;
+        w.penalty.corridor = 100.0;
+        w.penalty.speed_limit = 1.0;
+        w.penalty.accel_limit = 1.5;
+        w.penalty.corridor_margin = 0.3;
+        w.penalty.samples_per_piece = 4 + static_cast<int>(rng.below(13));
         SpatialTemporalCost cost = f->make(w);
         cost.set_problem(f->start, f->end, f->boxes, m);
         const std::size_t n = cost.dimension();
@@ -84,9 +148,11 @@ TEST(SpatialTemporalCost, GradientMatchesCentralDifferences) {
         ASSERT_TRUE(std::isfinite(value)) << trial;
         if (cost.terms().speed > 0.0) ++active_speed;
         if (cost.terms().accel > 0.0) ++active_accel;
+        if (cost.terms().corridor > 0.0) ++active_corridor;
         EXPECT_NEAR(value, cost.terms().total(), 1e-12 * std::abs(value));
-        // Fourth-order central differences: truncation O(h^4), round-off ~ eps |J| / h.
-        const double h = 1e-4;
+        // Fourth-order central differences: truncation O(h^4), round-off ~ eps |J| / h (the
+        // corridor term makes |J| large, so h is not smaller).
+        const double h = 3e-4;
         const auto at = [&](std::size_t k, double shift) {
             const double keep = x[k];
             x[k] = keep + shift;
@@ -103,6 +169,7 @@ TEST(SpatialTemporalCost, GradientMatchesCentralDifferences) {
     }
     EXPECT_GT(active_speed, 10);
     EXPECT_GT(active_accel, 10);
+    EXPECT_GT(active_corridor, 10);
 }
 
 TEST(SpatialTemporalCost, OutsideTheBarrierIsInfinite) {

@@ -90,7 +90,12 @@ TEST_F(TrajectoryOptimizerTest, SymmetricCorridorGivesSymmetricTrajectory) {
     // A staircase x, y, x is symmetric under p -> (4, 2, 2) - p with time reversed.
     const CorridorCase c = test::zigzag_corridor(2, 2.0, 1.0);
     const Eigen::Vector3d twice_centre = c.start.p + c.end.p;
-    const BackendResult r = run(c, converging_config());
+    // kappa 1e-2, not 1e-4: with the weaker barrier the waypoints sit so close to a face that
+    // the line search stalls before the optimum (symmetric only by the start's symmetry).
+    BackendConfig config = converging_config();
+    config.barrier_weight = 1e-2;
+    const BackendResult r = run(c, config);
+    EXPECT_FALSE(r.budget_exhausted);
     ASSERT_EQ(r.status, BackendStatus::kValidated);
     const double total = out_->duration();
     for (double t = 0.0; t <= total; t += 0.05) {
@@ -120,9 +125,13 @@ TEST_F(TrajectoryOptimizerTest, RandomCorridorsAreValidatedOrRejected) {
         }
     }
     EXPECT_GE(validated, cases * 95 / 100);
-    // Far too aggressive a time weight: many fail, and none that fails is handed out.
+    // Far too aggressive a time weight and no penalties: many fail, and none that fails is
+    // handed out.
     BackendConfig aggressive;
     aggressive.time_weight = 5000.0;
+    aggressive.speed_penalty_weight = 0.0;
+    aggressive.accel_penalty_weight = 0.0;
+    aggressive.corridor_penalty_weight = 0.0;
     int failed = 0;
     for (int k = 0; k < 60; ++k) {
         const CorridorCase c = test::random_corridor(rng, 3 + rng.below(6));
@@ -138,13 +147,12 @@ TEST_F(TrajectoryOptimizerTest, RandomCorridorsAreValidatedOrRejected) {
 }
 
 TEST_F(TrajectoryOptimizerTest, ViolationsAreSplitAway) {
-    // A fast staircase: the first answer breaks the limits, split pieces fix it.
-    CorridorCase c = test::zigzag_corridor(3, 3.0, 1.2);
-    c.start.v = Eigen::Vector3d(2.0, 0.0, 0.0);
+    // Starting sideways across a narrow L with a weak corridor penalty: the first answer leaves
+    // the first cube, split pieces (whose new waypoints the barrier holds inside) fix it.
+    CorridorCase c = test::l_corridor(4.0, 1.0);
+    c.start.v = Eigen::Vector3d(0.0, -1.0, 0.0);
     BackendConfig config;
-    config.time_weight = 1000.0;
-    config.max_iterations = 200;
-    config.max_evaluations = 600;
+    config.corridor_penalty_weight = 1.0e3;
     const BackendResult r = run(c, config);
     EXPECT_GE(r.split_rounds, 1);
     EXPECT_GT(r.pieces, static_cast<int>(c.corridor.size()));
