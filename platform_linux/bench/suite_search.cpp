@@ -148,12 +148,9 @@ void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
         // Fully known inside the arena; outside it nothing is known, and nothing is free.
         map_config.unknown_policy = map::UnknownPolicy::kOccupied;
         map_config.ceiling_enabled = true;  // the world has a ceiling; the map must know it
-        map_config.ceiling_z = world_config.ceiling;
+        map_config.ceiling_z = world_config.bounds_max.z();
         if (map.init(map_config, middle) != Status::kOk) return;
-        const Eigen::AlignedBox3d arena(
-            Eigen::Vector3d(-world_config.size_x / 2, -world_config.size_y / 2, 0.0),
-            Eigen::Vector3d(world_config.size_x / 2, world_config.size_y / 2,
-                            world_config.ceiling));
+        const Eigen::AlignedBox3d arena(world_config.bounds_min, world_config.bounds_max);
         sim::render_world(world, arena, map);
         stats.placed_sum += world.placed();
         ++stats.worlds;

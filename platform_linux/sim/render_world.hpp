@@ -28,9 +28,10 @@ int render_world(const World& world, const Eigen::AlignedBox3d& arena, Map& map)
     const double step = 0.5 * map.resolution();
     int marks = 0;
     for (const Obstacle& o : world.obstacles()) {
-        detail::sample_span(o.center.x() - o.radius, o.center.x() + o.radius, step, [&](double x) {
+        const Eigen::Vector2d half = footprint_half_extent(o);
+        detail::sample_span(o.center.x() - half.x(), o.center.x() + half.x(), step, [&](double x) {
             detail::sample_span(
-                o.center.y() - o.radius, o.center.y() + o.radius, step, [&](double y) {
+                o.center.y() - half.y(), o.center.y() + half.y(), step, [&](double y) {
                     const double dx = x - o.center.x(), dy = y - o.center.y();
                     // A cylinder's footprint, widened by one sample spacing so its rim is not
                     // missed.
@@ -38,7 +39,7 @@ int render_world(const World& world, const Eigen::AlignedBox3d& arena, Map& map)
                         std::sqrt(dx * dx + dy * dy) > o.radius + step) {
                         return;
                     }
-                    detail::sample_span(0.0, o.height, step, [&](double z) {
+                    detail::sample_span(o.z_min, o.z_max, step, [&](double z) {
                         marks += map.mark_occupied(Eigen::Vector3d(x, y, z)) ? 1 : 0;
                     });
                 });

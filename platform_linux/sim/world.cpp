@@ -10,10 +10,11 @@ namespace kestrel::sim {
 
 namespace {
 
-// Distance from p to the square |x - c| <= h (0 inside).
-double point_square_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double h) {
-    const double dx = std::max(std::fabs(p.x() - c.x()) - h, 0.0);
-    const double dy = std::max(std::fabs(p.y() - c.y()) - h, 0.0);
+// Distance from p to the rectangle |x - c| <= h (0 inside).
+double point_rect_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& c,
+                           const Eigen::Vector2d& h) {
+    const double dx = std::max(std::fabs(p.x() - c.x()) - h.x(), 0.0);
+    const double dy = std::max(std::fabs(p.y() - c.y()) - h.y(), 0.0);
     return std::hypot(dx, dy);
 }
 
@@ -27,24 +28,33 @@ double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a
 
 double point_obstacle_distance(const Eigen::Vector2d& p, const Obstacle& o) {
     if (o.shape == ObstacleShape::kCylinder) return (p - o.center).norm() - o.radius;
-    return point_square_distance(p, o.center, o.radius);
+    return point_rect_distance(p, o.center, o.half_size);
+}
+
+// Radius of the circle around the centre that holds the footprint.
+double bounding_radius(const Obstacle& o) {
+    return o.shape == ObstacleShape::kBox ? o.half_size.norm() : o.radius;
 }
 
 }  // namespace
+
+Eigen::Vector2d footprint_half_extent(const Obstacle& o) {
+    return o.shape == ObstacleShape::kBox ? o.half_size : Eigen::Vector2d::Constant(o.radius);
+}
 
 double obstacle_gap(const Obstacle& a, const Obstacle& b) {
     if (a.shape == ObstacleShape::kCylinder && b.shape == ObstacleShape::kCylinder) {
         return (a.center - b.center).norm() - a.radius - b.radius;
     }
     if (a.shape == ObstacleShape::kBox && b.shape == ObstacleShape::kBox) {
-        const Eigen::Vector2d d = (a.center - b.center).cwiseAbs().array() - (a.radius + b.radius);
+        const Eigen::Vector2d d = (a.center - b.center).cwiseAbs() - (a.half_size + b.half_size);
         const double dx = std::max(d.x(), 0.0), dy = std::max(d.y(), 0.0);
         if (dx == 0.0 && dy == 0.0) return std::max(d.x(), d.y());
         return std::hypot(dx, dy);
     }
     const Obstacle& circle = a.shape == ObstacleShape::kCylinder ? a : b;
-    const Obstacle& square = a.shape == ObstacleShape::kCylinder ? b : a;
-    return point_square_distance(circle.center, square.center, square.radius) - circle.radius;
+    const Obstacle& rect = a.shape == ObstacleShape::kCylinder ? b : a;
+    return point_rect_distance(circle.center, rect.center, rect.half_size) - circle.radius;
 }
 
 World World::generate(const WorldConfig& config, std::uint64_t seed,
@@ -52,18 +62,26 @@ World World::generate(const WorldConfig& config, std::uint64_t seed,
     Rng rng(seed);
     std::vector<Obstacle> placed;
     int tries = 0;
-    const double hx = 0.5 * config.size_x, hy = 0.5 * config.size_y;
+    const Eigen::Vector3d& lo = config.bounds_min;
+    const Eigen::Vector3d& hi = config.bounds_max;
     while (static_cast<int>(placed.size()) < config.obstacle_count && tries < config.max_tries) {
         ++tries;
         Obstacle o;
         o.shape =
             rng.uniform01() < config.box_fraction ? ObstacleShape::kBox : ObstacleShape::kCylinder;
-        o.radius = rng.uniform(config.radius_min, config.radius_max);
-        o.height = rng.uniform(config.height_min, config.height_max);
-        o.center = Eigen::Vector2d(rng.uniform(-hx + o.radius, hx - o.radius),
-                                   rng.uniform(-hy + o.radius, hy - o.radius));
+        const double r = rng.uniform(config.radius_min, config.radius_max);
+        if (o.shape == ObstacleShape::kBox) {
+            o.half_size = Eigen::Vector2d::Constant(r);
+        } else {
+            o.radius = r;
+        }
+        // Standing on the ground.
+        o.z_min = lo.z();
+        o.z_max = lo.z() + rng.uniform(config.height_min, config.height_max);
+        o.center = Eigen::Vector2d(rng.uniform(lo.x() + r, hi.x() - r),
+                                   rng.uniform(lo.y() + r, hi.y() - r));
         // Keep-outs and the start clearance use the bounding circle (r sqrt 2 for boxes).
-        const double bound = o.shape == ObstacleShape::kBox ? o.radius * std::sqrt(2.0) : o.radius;
+        const double bound = bounding_radius(o);
         bool ok = (o.center - config.start).norm() - bound >= config.start_clear_radius;
         for (std::size_t i = 0; ok && i < keep_out.size(); ++i) {
             ok = point_segment_distance(o.center, keep_out[i].a, keep_out[i].b) - bound >=
@@ -85,27 +103,30 @@ World::World(const WorldConfig& config, std::vector<Obstacle> obstacles)
 }
 
 int World::bucket_x(double x) const {
-    const int i = static_cast<int>(std::floor((x + 0.5 * config_.size_x) / config_.bucket_size));
-    return std::clamp(i, 0, buckets_x_ - 1);
+    const double i = std::floor((x - config_.bounds_min.x()) / config_.bucket_size);
+    return static_cast<int>(std::clamp(i, 0.0, static_cast<double>(buckets_x_ - 1)));
 }
 
 int World::bucket_y(double y) const {
-    const int i = static_cast<int>(std::floor((y + 0.5 * config_.size_y) / config_.bucket_size));
-    return std::clamp(i, 0, buckets_y_ - 1);
+    const double i = std::floor((y - config_.bounds_min.y()) / config_.bucket_size);
+    return static_cast<int>(std::clamp(i, 0.0, static_cast<double>(buckets_y_ - 1)));
 }
 
 void World::build_buckets() {
-    buckets_x_ = std::max(1, static_cast<int>(std::ceil(config_.size_x / config_.bucket_size)));
-    buckets_y_ = std::max(1, static_cast<int>(std::ceil(config_.size_y / config_.bucket_size)));
+    const Eigen::Vector3d size = config_.bounds_max - config_.bounds_min;
+    buckets_x_ = std::max(1, static_cast<int>(std::ceil(size.x() / config_.bucket_size)));
+    buckets_y_ = std::max(1, static_cast<int>(std::ceil(size.y() / config_.bucket_size)));
     const std::size_t count = static_cast<std::size_t>(buckets_x_) * buckets_y_;
     std::vector<std::vector<std::uint32_t>> lists(count);
     for (std::size_t k = 0; k < obstacles_.size(); ++k) {
         const Obstacle& o = obstacles_[k];
-        const double reach = o.radius + config_.inflation;
-        for (int y = bucket_y(o.center.y() - reach); y <= bucket_y(o.center.y() + reach); ++y) {
-            for (int x = bucket_x(o.center.x() - reach); x <= bucket_x(o.center.x() + reach); ++x) {
-                lists[static_cast<std::size_t>(y) * buckets_x_ + x].push_back(
-                    static_cast<std::uint32_t>(k));
+        const Eigen::Vector2d reach =
+            footprint_half_extent(o) + Eigen::Vector2d::Constant(config_.inflation);
+        for (int y = bucket_y(o.center.y() - reach.y()); y <= bucket_y(o.center.y() + reach.y());
+             ++y) {
+            for (int x = bucket_x(o.center.x() - reach.x());
+                 x <= bucket_x(o.center.x() + reach.x()); ++x) {
+                lists[bucket_index(x, y)].push_back(static_cast<std::uint32_t>(k));
             }
         }
     }
@@ -119,9 +140,7 @@ void World::build_buckets() {
 }
 
 Eigen::AlignedBox3d World::bounds() const {
-    return Eigen::AlignedBox3d(
-        Eigen::Vector3d(-0.5 * config_.size_x, -0.5 * config_.size_y, 0.0),
-        Eigen::Vector3d(0.5 * config_.size_x, 0.5 * config_.size_y, config_.ceiling));
+    return Eigen::AlignedBox3d(config_.bounds_min, config_.bounds_max);
 }
 
 bool World::is_free(const Eigen::Vector3d& p) const {
@@ -132,21 +151,22 @@ bool World::is_box_free(const Eigen::AlignedBox3d& box) const {
     const double inflation = config_.inflation;
     const Eigen::Vector3d& lo = box.min();
     const Eigen::Vector3d& hi = box.max();
-    const double hx = 0.5 * config_.size_x, hy = 0.5 * config_.size_y;
-    if (!(lo.z() >= inflation && hi.z() <= config_.ceiling - inflation && lo.x() >= -hx &&
-          hi.x() <= hx && lo.y() >= -hy && hi.y() <= hy && (lo.array() <= hi.array()).all())) {
+    const Eigen::Vector3d& arena_lo = config_.bounds_min;
+    const Eigen::Vector3d& arena_hi = config_.bounds_max;
+    if (!(lo.z() >= arena_lo.z() + inflation && hi.z() <= arena_hi.z() - inflation &&
+          lo.x() >= arena_lo.x() && hi.x() <= arena_hi.x() && lo.y() >= arena_lo.y() &&
+          hi.y() <= arena_hi.y() && (lo.array() <= hi.array()).all())) {
         return false;  // also rejects NaN
     }
     const int x0 = bucket_x(lo.x()), x1 = bucket_x(hi.x());
     const int y0 = bucket_y(lo.y()), y1 = bucket_y(hi.y());
     for (int y = y0; y <= y1; ++y) {
         for (int x = x0; x <= x1; ++x) {
-            const std::size_t b = static_cast<std::size_t>(y) * buckets_x_ + x;
-            for (std::uint32_t k = bucket_start_[b]; k < bucket_start_[b + 1]; ++k) {
-                const Obstacle& o = obstacles_[bucket_items_[k]];
+            for (const std::uint32_t* k = bucket_begin(x, y); k != bucket_end(x, y); ++k) {
+                const Obstacle& o = obstacles_[*k];
                 // Exact clearance: the obstacle grown by a sphere of the vehicle's radius
                 // (rounded edges and corners), as the map's spherical inflation does.
-                const double gz = std::max(lo.z() - o.height, 0.0);
+                const double gz = std::max({lo.z() - o.z_max, o.z_min - hi.z(), 0.0});
                 if (gz > inflation) continue;
                 // Per-axis distance from the obstacle's centre to the box footprint.
                 const double dx = std::max({lo.x() - o.center.x(), o.center.x() - hi.x(), 0.0});
@@ -156,8 +176,8 @@ bool World::is_box_free(const Eigen::AlignedBox3d& box) const {
                     const double gap = std::max(std::sqrt(dx * dx + dy * dy) - o.radius, 0.0);
                     horizontal_sq = gap * gap;
                 } else {
-                    const double gx = std::max(dx - o.radius, 0.0);
-                    const double gy = std::max(dy - o.radius, 0.0);
+                    const double gx = std::max(dx - o.half_size.x(), 0.0);
+                    const double gy = std::max(dy - o.half_size.y(), 0.0);
                     horizontal_sq = gx * gx + gy * gy;
                 }
                 if (horizontal_sq + gz * gz <= inflation * inflation) return false;

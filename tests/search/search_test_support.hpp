@@ -45,8 +45,8 @@ inline std::vector<sim::Obstacle> wall(double x, double y0, double y1) {
         sim::Obstacle o;
         o.shape = sim::ObstacleShape::kBox;
         o.center = Eigen::Vector2d(x, y);
-        o.radius = 0.25;
-        o.height = 3.0;
+        o.half_size = Eigen::Vector2d(0.25, 0.25);
+        o.z_max = 3.0;
         out.push_back(o);
     }
     return out;

@@ -17,8 +17,8 @@ namespace {
 // A 4 x 4 x 1.2 m arena at 0.2 m cells with random pillars: small enough for Dijkstra.
 sim::World small_world(std::uint64_t seed, int pillars) {
     sim::WorldConfig config;
-    config.size_x = config.size_y = 4.0;
-    config.ceiling = 1.2;
+    config.bounds_min = Eigen::Vector3d(-2.0, -2.0, 0.0);
+    config.bounds_max = Eigen::Vector3d(2.0, 2.0, 1.2);
     config.resolution = 0.2;
     config.inflation = 0.1;
     config.radius_min = 0.1;

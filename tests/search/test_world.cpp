@@ -16,12 +16,16 @@ TEST(World, PlacesThePapersObstacleCountWithGapsAndAClearStart) {
     const auto& obstacles = world.obstacles();
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
         const Obstacle& o = obstacles[i];
-        EXPECT_GE(o.radius, config.radius_min);
-        EXPECT_LE(o.radius, config.radius_max);
-        EXPECT_GE(o.height, config.height_min);
-        EXPECT_LE(o.height, config.height_max);
-        EXPECT_LE(std::fabs(o.center.x()) + o.radius, 10.0 + 1e-9);
-        const double bound = o.shape == ObstacleShape::kBox ? o.radius * std::sqrt(2.0) : o.radius;
+        const Eigen::Vector2d half = footprint_half_extent(o);
+        EXPECT_EQ(half.x(), half.y());  // square boxes
+        EXPECT_GE(half.x(), config.radius_min);
+        EXPECT_LE(half.x(), config.radius_max);
+        EXPECT_EQ(o.z_min, 0.0);  // standing on the ground
+        EXPECT_GE(o.z_max, config.height_min);
+        EXPECT_LE(o.z_max, config.height_max);
+        EXPECT_LE(std::fabs(o.center.x()) + half.x(), 10.0 + 1e-9);
+        EXPECT_LE(std::fabs(o.center.y()) + half.y(), 10.0 + 1e-9);
+        const double bound = o.shape == ObstacleShape::kBox ? half.norm() : o.radius;
         EXPECT_GE(o.center.norm() - bound, config.start_clear_radius - 1e-9);
         for (std::size_t j = i + 1; j < obstacles.size(); ++j) {
             EXPECT_GE(obstacle_gap(o, obstacles[j]), config.min_gap - 1e-9);
@@ -47,7 +51,10 @@ TEST(World, SameSeedSameWorld) {
     ASSERT_EQ(a.placed(), b.placed());
     for (int i = 0; i < a.placed(); ++i) {
         EXPECT_EQ(a.obstacles()[i].center, b.obstacles()[i].center);
+        EXPECT_EQ(a.obstacles()[i].shape, b.obstacles()[i].shape);
         EXPECT_EQ(a.obstacles()[i].radius, b.obstacles()[i].radius);
+        EXPECT_EQ(a.obstacles()[i].half_size, b.obstacles()[i].half_size);
+        EXPECT_EQ(a.obstacles()[i].z_max, b.obstacles()[i].z_max);
     }
 }
 
@@ -59,7 +66,7 @@ TEST(World, KeepOutSegmentsStayClear) {
     for (const Obstacle& o : world.obstacles()) {
         // Distance from the centre to the line y = x, minus the bounding radius.
         const double d = std::fabs(o.center.x() - o.center.y()) / std::sqrt(2.0);
-        const double bound = o.shape == ObstacleShape::kBox ? o.radius * std::sqrt(2.0) : o.radius;
+        const double bound = o.shape == ObstacleShape::kBox ? o.half_size.norm() : o.radius;
         EXPECT_GE(d - bound, 0.7 - 1e-9);
     }
 }
@@ -68,7 +75,7 @@ TEST(World, InflationGroundCeilingAndBounds) {
     Obstacle pillar;
     pillar.center = Eigen::Vector2d(0, 0);
     pillar.radius = 0.5;
-    pillar.height = 1.5;
+    pillar.z_max = 1.5;
     const World world(WorldConfig{}, {pillar});
     EXPECT_FALSE(world.is_free(Eigen::Vector3d(0.79, 0, 1)));  // within r + 0.3
     EXPECT_TRUE(world.is_free(Eigen::Vector3d(0.81, 0, 1)));
