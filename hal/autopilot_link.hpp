@@ -29,6 +29,7 @@ struct VehicleState {
     std::uint8_t reset_counter = 0;  // changes when the autopilot's estimator resets
     bool armed = false;
     FlightMode mode = FlightMode::kUnknown;
+    double battery_remaining = -1.0;  // share of capacity left, 0..1; below 0: unknown
 };
 
 struct Setpoint {

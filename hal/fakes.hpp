@@ -7,6 +7,7 @@
 #include "base/ring_buffer.hpp"
 #include "base/static_vector.hpp"
 #include "hal/autopilot_link.hpp"
+#include "hal/depth_camera.hpp"
 #include "hal/log.hpp"
 #include "hal/target_cameras.hpp"
 #include "hal/uart.hpp"
@@ -84,6 +85,29 @@ class FakeTargetCameras final : public TargetCameras {
         Eigen::Isometry3d::Identity()};
 };
 
+// Hands out frames the test set; the depth buffer stays the test's.
+class FakeDepthCamera final : public DepthCamera {
+  public:
+    bool poll(map::DepthFrame& out) override {
+        if (!has_frame_) return false;
+        out = frame_;
+        out.camera_to_body = extrinsic_;
+        has_frame_ = false;
+        return true;
+    }
+    Eigen::Isometry3d extrinsic() const override { return extrinsic_; }
+    void inject(const map::DepthFrame& frame) {
+        frame_ = frame;
+        has_frame_ = true;
+    }
+    void set_extrinsic(const Eigen::Isometry3d& camera_to_body) { extrinsic_ = camera_to_body; }
+
+  private:
+    map::DepthFrame frame_;
+    bool has_frame_ = false;
+    Eigen::Isometry3d extrinsic_ = Eigen::Isometry3d::Identity();
+};
+
 // Records setpoints and commands; the test scripts the vehicle state and link health.
 template <std::size_t Capacity>
 class FakeAutopilotLink final : public AutopilotLink {
@@ -101,6 +125,7 @@ class FakeAutopilotLink final : public AutopilotLink {
     }
     Status command(AutopilotCommand command, double value) override {
         commands_.push_overwrite(Command{command, value});
+        ++commands_sent_;
         return health_.connected ? Status::kOk : Status::kNotReady;
     }
     LinkHealth health() const override { return health_; }
@@ -117,6 +142,7 @@ class FakeAutopilotLink final : public AutopilotLink {
     const RingBuffer<Setpoint, Capacity>& setpoints() const { return setpoints_; }
     const RingBuffer<Command, Capacity>& commands() const { return commands_; }
     std::uint64_t setpoints_sent() const { return setpoints_sent_; }
+    std::uint64_t commands_sent() const { return commands_sent_; }
 
   private:
     VehicleState state_;
@@ -125,6 +151,7 @@ class FakeAutopilotLink final : public AutopilotLink {
     RingBuffer<Setpoint, Capacity> setpoints_;
     RingBuffer<Command, Capacity> commands_;
     std::uint64_t setpoints_sent_ = 0;
+    std::uint64_t commands_sent_ = 0;
 };
 
 // Keeps the last messages in fixed-size slots.

@@ -31,6 +31,15 @@ inline constexpr std::uint32_t kPlanHz = 20;
 inline constexpr std::uint32_t kSetpointHz = 50;
 inline constexpr std::uint32_t kHealthHz = 10;
 
+// Declared worst-case time of each task per run, in microseconds: the scheduler admits a task
+// only while its budget fits in the tick (1 / kLinkHz); measured times are compared against
+// these for overrun counts, and scripts/wcet.sh checks the worst cases against them.
+inline constexpr std::uint32_t kLinkBudgetUs = 300;
+inline constexpr std::uint32_t kSenseBudgetUs = 2500;
+inline constexpr std::uint32_t kPlanBudgetUs = 3000;
+inline constexpr std::uint32_t kSetpointBudgetUs = 100;
+inline constexpr std::uint32_t kHealthBudgetUs = 200;
+
 // CPU class, used only to turn worst-case instruction counts into estimated times.
 inline constexpr const char* kCpuClass = "Cortex-A78AE";
 inline constexpr double kCpuClockGhz = 2.0;

@@ -5,14 +5,18 @@
 #pragma once
 
 #include "params/params_backend.hpp"
+#include "params/params_link.hpp"
 #include "params/params_map.hpp"
 #include "params/params_search.hpp"
+#include "params/params_tracker.hpp"
 
 #define KESTREL_PARAM_LIST(X) \
     KESTREL_PREDICT_PARAMS(X) \
     KESTREL_MAP_PARAMS(X)     \
     KESTREL_SEARCH_PARAMS(X)  \
-    KESTREL_BACKEND_PARAMS(X)
+    KESTREL_BACKEND_PARAMS(X) \
+    KESTREL_TRACKER_PARAMS(X) \
+    KESTREL_LINK_PARAMS(X)
 
 #define KESTREL_PREDICT_PARAMS(X)                                                              \
     X(int, predict_degree, 5, 2, 7, "Bezier degree of the target prediction")                  \

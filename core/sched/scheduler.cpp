@@ -66,6 +66,7 @@ void SchedulerBase::reset_stats() {
 
 void SchedulerBase::tick() {
     const Timestamp now = clock_.now();
+    const Timestamp tick_start = stopwatch().now();
     if (!started_) {
         // Every task is due on the first tick; phases then follow from the rates alone.
         for (std::size_t i = 0; i < count_; ++i) next_due_[i] = now;
@@ -85,9 +86,9 @@ void SchedulerBase::tick() {
         const std::int64_t ticks_late = (now - next_due_[i]).us() / tick_period_.us();
         ++stats.lateness[lateness_bucket(ticks_late)];
 
-        const Timestamp start = clock_.now();
+        const Timestamp start = stopwatch().now();
         spec.task->run(now);
-        const std::int64_t elapsed = (clock_.now() - start).us();
+        const std::int64_t elapsed = (stopwatch().now() - start).us();
         ++stats.runs;
         stats.total_us += elapsed;
         if (elapsed > stats.max_us) stats.max_us = elapsed;
@@ -103,7 +104,7 @@ void SchedulerBase::tick() {
         }
     }
     ++tick_stats_.ticks;
-    const std::int64_t tick_elapsed = (clock_.now() - now).us();
+    const std::int64_t tick_elapsed = (stopwatch().now() - tick_start).us();
     if (tick_elapsed > tick_stats_.max_tick_us) tick_stats_.max_tick_us = tick_elapsed;
     if (tick_elapsed > tick_period_.us()) ++tick_stats_.tick_overruns;
 }

@@ -67,6 +67,10 @@ class SchedulerBase {
 
     // Runs one tick at the clock's current time: every due task that fits, in priority order.
     void tick();
+    // Execution times are measured on this clock (default: the scheduling clock). Under a
+    // lockstep clock, give it the wall clock so overruns still mean something; scheduling
+    // decisions never read it.
+    void set_stopwatch(const hal::Clock* stopwatch) { stopwatch_ = stopwatch; }
 
     std::size_t task_count() const { return count_; }
     const TaskSpec& spec(std::size_t i) const;
@@ -87,7 +91,10 @@ class SchedulerBase {
     ~SchedulerBase() = default;
 
   private:
+    const hal::Clock& stopwatch() const { return stopwatch_ != nullptr ? *stopwatch_ : clock_; }
+
     const hal::Clock& clock_;
+    const hal::Clock* stopwatch_ = nullptr;
     TaskSpec* specs_;
     TaskStats* stats_;
     Timestamp* next_due_;

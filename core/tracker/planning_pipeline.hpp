@@ -1,0 +1,160 @@
+// The planning stages of one cycle, owned in one place with all their memory:
+//   tracking:    kinodynamic search towards the stand-off future -> corridor -> back-end;
+//   re-locating: grid path to where the target was last seen, joined with the repaired
+//                predicted path after it -> corridor -> back-end (ending at rest or at the
+//                predicted target velocity).
+// Every stage has its own work budget; the back-end validates before anything is returned.
+// Stage times are read from an optional stopwatch clock for reports only.
+#pragma once
+
+#include <algorithm>
+
+#include "backend/trajectory_optimizer.hpp"
+#include "base/static_vector.hpp"
+#include "corridor/corridor.hpp"
+#include "corridor/polyline_path.hpp"
+#include "hal/clock.hpp"
+#include "search/grid_astar.hpp"
+#include "search/kinodynamic_search.hpp"
+#include "search/path_repair.hpp"
+#include "tracker/tracker_config.hpp"
+#include "tracker/tracker_types.hpp"
+
+namespace kestrel::tracker {
+
+template <typename Caps>
+class PlanningPipeline {
+  public:
+    using Trajectory = traj::PiecewiseTrajectory<Caps::kTrajectoryPieces>;
+
+    PlanningPipeline() = default;
+    PlanningPipeline(const PlanningPipeline&) = delete;
+    PlanningPipeline& operator=(const PlanningPipeline&) = delete;
+
+    Status configure(const TrackerConfig& config) {
+        if (search_.configure(config.search) != Status::kOk) return Status::kInvalidArgument;
+        if (grid_.configure(config.grid) != Status::kOk) return Status::kInvalidArgument;
+        config_ = &config;
+        return Status::kOk;
+    }
+    void set_stopwatch(const hal::Clock* stopwatch) { stopwatch_ = stopwatch; }
+
+    PlanOutcome plan_tracking(const map::OccupancyQuery& map, const traj::KinematicState& start,
+                              const search::TargetFuture& goal, Trajectory& out,
+                              CycleStatus& status) {
+        const Timestamp t0 = now();
+        search_.plan(map, search::KinoState{start.p, start.v}, goal, result_);
+        status.search = result_.status;
+        status.expansions = result_.counters.expansions;
+        if (result_.status == search::SearchStatus::kStartOccupied ||
+            result_.status == search::SearchStatus::kInvalidInput ||
+            result_.path.segments.empty()) {
+            status.front_us += (now() - t0).us();
+            return PlanOutcome::kSearchFailed;
+        }
+        const PlanOutcome corridor = build_corridor(map, result_.path, status);
+        status.front_us += (now() - t0).us();
+        if (corridor != PlanOutcome::kCommitted) return corridor;
+        traj::KinematicState end;
+        end.p = result_.end_state.position;
+        end.v = result_.end_state.velocity;
+        return optimize(map, start, end, out, status);
+    }
+
+    // `predicted` may be null (no prediction left): then only the grid path is flown.
+    PlanOutcome plan_relocating(const map::OccupancyQuery& map, const traj::KinematicState& start,
+                                const Eigen::Vector3d& goal, const corridor::PathCurve* predicted,
+                                const Eigen::Vector3d& end_velocity, Trajectory& out,
+                                CycleStatus& status) {
+        const Timestamp t0 = now();
+        search::GridCounters counters;
+        status.grid = grid_.find_path(map, start.p, goal, points_, counters);
+        status.expansions = counters.expansions;
+        if (points_.size() < 2 || status.grid == search::GridStatus::kStartOccupied ||
+            status.grid == search::GridStatus::kInvalidInput) {
+            status.front_us += (now() - t0).us();
+            return PlanOutcome::kSearchFailed;
+        }
+        bool joined = false;
+        if (predicted != nullptr && status.grid == search::GridStatus::kReached) {
+            search::RepairCounters repair;
+            const search::RepairStatus r =
+                search::repair_path(map, *predicted, grid_, scratch_, repaired_, repair);
+            if (r == search::RepairStatus::kClear || r == search::RepairStatus::kRepaired ||
+                r == search::RepairStatus::kPartial) {
+                joined = append_points(repaired_);
+            }
+        }
+        const corridor::PolylinePath path(points_, config_->relocate_speed);
+        PlanOutcome corridor = build_corridor(map, path, status);
+        if (corridor != PlanOutcome::kCommitted && joined) {
+            // The join may cut a corner the grid path avoided: fall back to the grid path.
+            search::GridCounters again;
+            status.grid = grid_.find_path(map, start.p, goal, points_, again);
+            corridor = build_corridor(map, corridor::PolylinePath(points_, config_->relocate_speed),
+                                      status);
+        }
+        status.front_us += (now() - t0).us();
+        if (corridor != PlanOutcome::kCommitted) return corridor;
+        traj::KinematicState end;
+        end.p = points_[points_.size() - 1];
+        end.v = end_velocity;
+        return optimize(map, start, end, out, status);
+    }
+
+    const search::SearchResult& last_search() const { return result_; }
+    const IVector<Eigen::AlignedBox3d>& last_corridor() const { return corridor_.cubes; }
+
+  private:
+    Timestamp now() const { return stopwatch_ != nullptr ? stopwatch_->now() : Timestamp(); }
+
+    PlanOutcome build_corridor(const map::OccupancyQuery& map, const corridor::PathCurve& path,
+                               CycleStatus& status) {
+        status.corridor = corridor_.build(map, path, config_->corridor);
+        status.cubes = static_cast<std::uint32_t>(corridor_.cubes.size());
+        return status.corridor == corridor::CorridorStatus::kOk ? PlanOutcome::kCommitted
+                                                                : PlanOutcome::kCorridorFailed;
+    }
+
+    PlanOutcome optimize(const map::OccupancyQuery& map, const traj::KinematicState& start,
+                         const traj::KinematicState& end, Trajectory& out, CycleStatus& status) {
+        const Timestamp t0 = now();
+        const backend::BackendResult r =
+            optimizer_.optimize(config_->backend, map, corridor_.cubes, start, end, out);
+        status.back_us += (now() - t0).us();
+        status.backend = r.status;
+        status.validation = r.failure;
+        status.backend_iterations = r.iterations;
+        status.pieces = r.pieces;
+        return r.ok() ? PlanOutcome::kCommitted : PlanOutcome::kBackendFailed;
+    }
+
+    bool append_points(const IVector<Eigen::Vector3d>& more) {
+        std::size_t i = 0;
+        // Skip points of the predicted path that repeat the grid path's end.
+        while (i < more.size() &&
+               (more[i] - points_[points_.size() - 1]).norm() < 0.5 * config_->map.resolution) {
+            ++i;
+        }
+        bool any = false;
+        for (; i < more.size() && points_.size() < points_.capacity(); ++i) {
+            any = points_.push_back(more[i]) || any;
+        }
+        return any;
+    }
+
+    const TrackerConfig* config_ = nullptr;
+    const hal::Clock* stopwatch_ = nullptr;
+    search::KinodynamicSearch<Caps::kSearchNodes, Caps::kOpenList> search_;
+    search::GridAStar<Caps::kGridNodes> grid_;
+    corridor::Corridor<Caps::kCorridorCubes> corridor_;
+    backend::TrajectoryOptimizer<Caps::kTrajectoryPieces, Caps::kLbfgsDimension,
+                                 Caps::kLbfgsHistory>
+        optimizer_;
+    search::SearchResult result_;
+    StaticVector<Eigen::Vector3d, Caps::kPathPoints> points_;
+    StaticVector<Eigen::Vector3d, Caps::kPathPoints> scratch_;
+    StaticVector<Eigen::Vector3d, Caps::kPathPoints> repaired_;
+};
+
+}  // namespace kestrel::tracker

@@ -1,0 +1,156 @@
+// Tracker inputs and the setpoint stream (included by tracker.hpp).
+#pragma once
+
+namespace kestrel::tracker {
+
+template <typename Caps>
+void Tracker<Caps>::on_vehicle_state(const hal::VehicleState& state) {
+    if (!state.position.allFinite() || !state.velocity.allFinite() ||
+        !state.orientation.coeffs().allFinite()) {
+        rejects_.count(TrackerReject::kStateNotFinite);
+        return;
+    }
+    VehiclePose pose;
+    pose.stamp = state.stamp;
+    pose.position = state.position;
+    pose.orientation = state.orientation.normalized();
+    pose.velocity = state.velocity;
+    pose.reset_counter = state.reset_counter;
+    bool was_reset = false;
+    if (poses_.add(pose, &was_reset) != Status::kOk) return;  // counted by the history
+    if (!have_vehicle_) {
+        hover_point_ = state.position;
+        const Eigen::Vector3d forward = pose.orientation * Eigen::Vector3d::UnitX();
+        yaw_.reset(heading_of(forward.x(), forward.y(), 0.0, 1.0e-6));
+        map_.init(config_.map, state.position);
+    } else if (was_reset) {
+        // The estimator moved its frame: re-anchor what Kestrel keeps in world coordinates by
+        // the jump (the vehicle itself did not move), and drop what cannot be moved exactly.
+        const double dt = (state.stamp - vehicle_.stamp).seconds();
+        const Eigen::Vector3d expected = vehicle_.position + vehicle_.velocity * dt;
+        const Eigen::Vector3d delta = state.position - expected;
+        committed_.shift(delta);
+        hover_point_ += delta;
+        takeoff_goal_ += delta;
+        last_seen_ += delta;
+        predictor_.restart();
+        map_.init(config_.map, state.position);
+        reset_seen_ = true;
+        ++counters_.estimator_resets;
+    }
+    // A mode change nobody asked for while Kestrel flies is a pilot taking over.
+    if (expect_offboard_ && state.mode != hal::FlightMode::kOffboard &&
+        state.mode != hal::FlightMode::kUnknown && vehicle_.mode == hal::FlightMode::kOffboard) {
+        override_seen_ = true;
+    }
+    vehicle_ = state;
+    have_vehicle_ = true;
+    // The window follows the vehicle whether or not depth frames arrive.
+    map_.recenter(state.position);
+    map_.set_vehicle_position(state.position);
+}
+
+template <typename Caps>
+bool Tracker<Caps>::on_detection(const hal::TargetDetection& detection,
+                                 const Eigen::Isometry3d& camera_to_body) {
+    if (!detection.position.allFinite() || !camera_to_body.matrix().allFinite()) {
+        rejects_.count(TrackerReject::kDetectionNotFinite);
+        return false;
+    }
+    if (have_vehicle_ &&
+        (vehicle_.stamp - detection.stamp).seconds() > config_.detection_max_age_s) {
+        rejects_.count(TrackerReject::kDetectionLate);
+        return false;
+    }
+    const Result<VehiclePose> pose =
+        poses_.at(detection.stamp, Duration::from_seconds(config_.pose_extrapolation_s));
+    if (!pose.ok()) {
+        rejects_.count(pose.status() == Status::kNotReady ? TrackerReject::kDetectionFuture
+                                                          : TrackerReject::kDetectionLate);
+        return false;
+    }
+    const VehiclePose& p = pose.value();
+    const Eigen::Vector3d world =
+        p.position + p.orientation * (camera_to_body * detection.position);
+    const Timestamp t0 = stopwatch_now();
+    const predict::ObserveResult r = predictor_.observe({detection.stamp, world});
+    predict_us_since_cycle_ += (stopwatch_now() - t0).us();
+    if (!r.accepted) return false;
+    ++counters_.detections_used;
+    if (!have_detection_ || detection.stamp > last_detection_) {
+        last_detection_ = detection.stamp;
+        last_seen_ = world;
+    }
+    have_detection_ = true;
+    return true;
+}
+
+template <typename Caps>
+map::IntegrationReport Tracker<Caps>::on_depth_frame(map::DepthFrame& frame) {
+    const Result<VehiclePose> pose =
+        poses_.at(frame.stamp, Duration::from_seconds(config_.pose_extrapolation_s));
+    if (!pose.ok()) {
+        rejects_.count(TrackerReject::kDepthNoPose);
+        map::IntegrationReport report;
+        report.status = pose.status();
+        return report;
+    }
+    frame.body.position = pose.value().position;
+    frame.body.orientation = pose.value().orientation;
+    const predict::TargetPrediction& prediction = current_prediction();
+    frame.target.enabled = prediction.has_value();
+    if (frame.target.enabled) {
+        const Timestamp t =
+            std::min(std::max(frame.stamp, prediction.valid_from()), prediction.valid_until());
+        frame.target.center = prediction.position(t);
+    }
+    map_.recenter(frame.body.position);
+    ++counters_.depth_frames;
+    return map_.integrate(frame);
+}
+
+// Along the trajectory while moving (the depth camera sees where the vehicle goes); when slow,
+// towards where the target is (or was last seen); in HOLD with the target lost, turning on the
+// spot so the camera array sweeps all around. Or always towards the target (kFaceTarget).
+template <typename Caps>
+double Tracker<Caps>::wanted_yaw(Timestamp now, const traj::KinematicState& s) const {
+    const double current = yaw_.yaw();
+    const predict::TargetPrediction& prediction = current_prediction();
+    Eigen::Vector3d target = last_seen_;
+    if (prediction.has_value() && target_ready(now)) target = prediction.position(now);
+    const Eigen::Vector3d to_target = target - s.p;
+    const bool target_known = have_detection_;
+    if (config_.yaw_mode == YawMode::kFaceTarget)
+        return target_known ? heading_of(to_target.x(), to_target.y(), current, 0.3) : current;
+    if (state_ == TrackerState::kHold && !target_ready(now)) return wrap_angle(current + 1.0);
+    if (s.v.head<2>().norm() >= config_.yaw_along_speed)
+        return heading_of(s.v.x(), s.v.y(), current, 0.3);
+    if (target_known) return heading_of(to_target.x(), to_target.y(), current, 0.3);
+    return current;
+}
+
+template <typename Caps>
+bool Tracker<Caps>::make_setpoint(Timestamp now, hal::Setpoint& out) {
+    if (!commanding() || !have_vehicle_) return false;
+    traj::KinematicState s;
+    if (!committed_.empty()) {
+        committed_.advance(now);
+        s = committed_.state_at(now);  // before the first start: its start state
+    } else {
+        s.p = hover_point_;
+    }
+    const double dt =
+        have_setpoint_time_ ? std::max((now - last_setpoint_).seconds(), 1.0e-3) : 0.02;
+    last_setpoint_ = now;
+    have_setpoint_time_ = true;
+    out.yaw = yaw_.step(wanted_yaw(now, s), dt);
+    out.stamp = now;
+    out.position = s.p;
+    out.velocity = s.v;
+    out.acceleration = s.a;
+    out.yaw_rate = yaw_.rate();
+    ++counters_.setpoints;
+    return true;
+}
+
+}  // namespace kestrel::tracker

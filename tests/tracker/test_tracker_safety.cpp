@@ -1,0 +1,197 @@
+// What makes the tracker safe to fly: continuity at every stitch, the per-cycle collision check
+// of the committed trajectory, the geofence, the minimum distance to the person, rejected
+// detections, the scheduler's rates, and no heap in the steady state.
+#include <gtest/gtest.h>
+
+#include "alloc_guard.hpp"
+#include "tracker_harness.hpp"
+
+namespace kestrel::tracker::test {
+namespace {
+
+void take_off_and_track(Harness& h) {
+    h.tracker().command_start_tracking();
+    h.run(5.5);
+    ASSERT_EQ(h.tracker().state(), TrackerState::kTracking);
+}
+
+// Consecutive setpoints of a continuous trajectory within v_max / a_max differ by at most what
+// those limits allow in one setpoint period; a jump in p, v or a at a stitch would not.
+void expect_continuous_setpoints(Harness& h, double seconds) {
+    const double v_max = h.tracker().config().backend.max_speed;
+    const double a_max = h.tracker().config().backend.max_accel;
+    const double brake = h.tracker().config().brake_accel;
+    hal::Setpoint last = h.link().setpoints().back();
+    std::uint64_t seen = h.link().setpoints_sent();
+    int checked = 0;
+    double worst_dp = 0.0, worst_dv = 0.0;
+    h.run(seconds, [&] {
+        if (h.link().setpoints_sent() == seen) return;
+        seen = h.link().setpoints_sent();
+        const hal::Setpoint& s = h.link().setpoints().back();
+        const double dt = (s.stamp - last.stamp).seconds();
+        worst_dp = std::max(worst_dp, (s.position - last.position).norm() / dt);
+        worst_dv = std::max(worst_dv, (s.velocity - last.velocity).norm() / dt);
+        EXPECT_LE((s.position - last.position).norm(), (v_max + 1e-6) * dt);
+        // Braking quintics may reach a_max; jerk bounds how fast a changes (no step of a).
+        EXPECT_LE((s.velocity - last.velocity).norm(), (std::max(a_max, brake) + 1e-6) * dt);
+        EXPECT_LE((s.acceleration - last.acceleration).norm(), 60.0 * dt);
+        last = s;
+        ++checked;
+    });
+    EXPECT_GT(checked, static_cast<int>(seconds * 40));
+}
+
+TEST(TrackerSafety, StitchesAreContinuousWhileTrackingAndSwitchingStates) {
+    Harness h;
+    h.target = [](double t) {
+        // A walk with a turn and a stop: plans change shape and states change.
+        const double s = std::max(0.0, t - 5.0);
+        if (s < 4.0) return Eigen::Vector3d(2.0 + 1.2 * s, 0.0, 1.0);
+        if (s < 8.0) return Eigen::Vector3d(6.8, 1.2 * (s - 4.0), 1.0);
+        return Eigen::Vector3d(6.8, 4.8, 1.0);
+    };
+    take_off_and_track(h);
+    expect_continuous_setpoints(h, 8.0);
+    h.detections_on = false;  // relocate, then hold
+    expect_continuous_setpoints(h, 6.0);
+    EXPECT_EQ(h.tracker().state(), TrackerState::kHold);
+    h.detections_on = true;
+    expect_continuous_setpoints(h, 2.0);
+    EXPECT_GT(h.tracker().counters().plans_committed, 150u);
+}
+
+TEST(CommittedTrajectory, NewPlanStartsFromTheFlownStateAtTheStitch) {
+    Harness h;
+    take_off_and_track(h);
+    const auto& committed = h.tracker().committed();
+    for (int i = 0; i < 40; ++i) {
+        const Timestamp now = Timestamp::from_seconds(h.time());
+        const Timestamp stitch = now + Duration::from_seconds(0.05);
+        const traj::KinematicState before = committed.state_at(stitch);
+        h.run(0.005);  // the plan task runs in this tick or a later one
+        if (h.tracker().status().outcome != PlanOutcome::kCommitted) continue;
+        if (!(h.tracker().status().stamp == now + Duration::from_ms(5))) continue;
+        const Timestamp planned_stitch = h.tracker().status().stamp + Duration::from_seconds(0.05);
+        (void)before;
+        const traj::KinematicState after = committed.state_at(planned_stitch);
+        const traj::KinematicState just_before =
+            committed.state_at(planned_stitch - Duration::from_us(1));
+        EXPECT_LT((after.p - just_before.p).norm(), 1e-4);
+        EXPECT_LT((after.v - just_before.v).norm(), 1e-3);
+        EXPECT_LT((after.a - just_before.a).norm(), 1e-2);
+    }
+}
+
+TEST(TrackerSafety, ObstacleOnTheCommittedPathIsCaughtWithinOneCycle) {
+    Harness h;
+    take_off_and_track(h);
+    // A wall appears across the committed trajectory, farther ahead than the vehicle needs to
+    // stop but nearer than its plans reach.
+    const auto& committed = h.tracker().committed();
+    const Eigen::Vector3d ahead = committed.planned_end_state().p + Eigen::Vector3d(0.1, 0, 0);
+    ASSERT_GT(ahead.x() - h.vehicle().position.x(), 0.9);
+    h.add_wall(Eigen::AlignedBox3d(ahead - Eigen::Vector3d(0.1, 1.5, 1.0),
+                                   ahead + Eigen::Vector3d(0.1, 1.5, 1.0)));
+    const std::uint64_t violations = h.tracker().counters().safety_violations;
+    h.run(0.055);  // one plan period and a tick
+    EXPECT_GT(h.tracker().counters().safety_violations, violations);
+    // Within that cycle the committed trajectory was replaced by one that is free.
+    const FencedMap fenced(h.tracker().occupancy(), h.tracker().config().fence);
+    const CollisionCheck check =
+        check_committed(committed, fenced, Timestamp::from_seconds(h.time()), 0.01, 1000);
+    EXPECT_FALSE(check.collides);
+    EXPECT_TRUE(h.tracker().state() == TrackerState::kEmergency ||
+                h.tracker().state() == TrackerState::kTracking)
+        << to_string(h.tracker().state());
+    // Keeps flying without hitting it.
+    h.run(3.0, [&] { EXPECT_TRUE(h.tracker().occupancy().is_free(h.vehicle().position)); });
+}
+
+TEST(TrackerSafety, NeverLeavesTheGeofence) {
+    TrackerConfig config = test_config();
+    config.fence = Eigen::AlignedBox3d(Eigen::Vector3d(-5, -5, 0.5), Eigen::Vector3d(4, 5, 2.2));
+    Harness h(config);
+    h.target = [](double t) {
+        return Eigen::Vector3d(1.0 + 0.8 * std::max(0.0, t - 5.0), 0.0, 1.0);
+    };
+    take_off_and_track(h);
+    h.run(10.0, [&] {
+        EXPECT_TRUE(config.fence.contains(h.vehicle().position))
+            << h.vehicle().position.transpose();
+    });
+    EXPECT_GT(h.vehicle().position.x(), 2.5);  // it did follow up to the fence
+}
+
+TEST(TrackerSafety, KeepsTheMinimumDistanceToThePerson) {
+    Harness h;
+    // The person walks towards the vehicle and past it.
+    h.target = [](double t) {
+        return Eigen::Vector3d(3.0 - 0.8 * std::max(0.0, t - 5.0), 0.3, 1.0);
+    };
+    take_off_and_track(h);
+    double nearest = 1e9;
+    h.run(8.0, [&] {
+        nearest = std::min(nearest, (h.target(h.time()) - h.vehicle().position).head<2>().norm());
+    });
+    EXPECT_GE(nearest, 0.5);  // configured minimum 0.6 m between plan and prediction
+}
+
+TEST(TrackerSafety, LateFutureAndBrokenDetectionsAreRejectedAndCounted) {
+    Harness h;
+    take_off_and_track(h);
+    auto& tracker = h.tracker();
+    const Timestamp now = Timestamp::from_seconds(h.time());
+    hal::TargetDetection d;
+    d.position = Eigen::Vector3d(1, 0, 0);
+    d.stamp = now - Duration::from_seconds(2.0);
+    EXPECT_FALSE(tracker.on_detection(d, Eigen::Isometry3d::Identity()));
+    d.stamp = now + Duration::from_seconds(1.0);
+    EXPECT_FALSE(tracker.on_detection(d, Eigen::Isometry3d::Identity()));
+    d.stamp = now;
+    d.position.x() = std::nan("");
+    EXPECT_FALSE(tracker.on_detection(d, Eigen::Isometry3d::Identity()));
+    EXPECT_EQ(tracker.rejects().get(TrackerReject::kDetectionLate), 1u);
+    EXPECT_EQ(tracker.rejects().get(TrackerReject::kDetectionFuture), 1u);
+    EXPECT_EQ(tracker.rejects().get(TrackerReject::kDetectionNotFinite), 1u);
+    hal::VehicleState broken = h.vehicle();
+    broken.position.x() = std::numeric_limits<double>::infinity();
+    tracker.on_vehicle_state(broken);
+    EXPECT_EQ(tracker.rejects().get(TrackerReject::kStateNotFinite), 1u);
+    h.run(1.0);
+    EXPECT_EQ(tracker.state(), TrackerState::kTracking);
+}
+
+TEST(FlightStack, RunsEveryTaskAtItsRate) {
+    Harness h;
+    h.run(10.0);
+    const auto& scheduler = h.stack().scheduler();
+    ASSERT_EQ(scheduler.task_count(), kFlightTasks);
+    for (std::size_t i = 0; i < scheduler.task_count(); ++i) {
+        const double expected = 10.0 * scheduler.spec(i).rate_hz;
+        EXPECT_NEAR(static_cast<double>(scheduler.stats(i).runs), expected, 1.0)
+            << scheduler.spec(i).name;
+        // Plan and sense budgets do not fit one tick together: when both are due, sense waits
+        // one tick (a slip), but no period is ever lost.
+        EXPECT_EQ(scheduler.stats(i).skipped_periods, 0u) << scheduler.spec(i).name;
+    }
+}
+
+TEST(TrackerSafety, NoHeapOverAThousandPlanningCycles) {
+    Harness h;
+    take_off_and_track(h);
+    h.target = [](double t) {
+        return Eigen::Vector3d(2.0 + 1.5 * std::cos(0.2 * t) * t * 0.1, 2.0 * std::sin(0.3 * t),
+                               1.0);
+    };
+    const std::uint64_t cycles = h.tracker().counters().cycles;
+    {
+        kestrel::test::NoHeapScope guard("1000 planning cycles");
+        h.run(50.0);  // 20 Hz: 1000 cycles
+    }
+    EXPECT_GE(h.tracker().counters().cycles - cycles, 1000u);
+    EXPECT_GT(h.tracker().counters().plans_committed, 500u);
+}
+
+}  // namespace
+}  // namespace kestrel::tracker::test
