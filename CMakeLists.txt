@@ -46,6 +46,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # builds; its .pc file reports 2.0 for the 2.1 release.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd>=2.0)
+# Platform code only (scenario files, benchmark output): never linked into core.
+find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(hal)

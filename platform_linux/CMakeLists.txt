@@ -1,18 +1,26 @@
 # Linux platform: file access, the tools and the benchmark driver. May use exceptions and the
 # standard library freely; none of it flies inside core/.
-find_package(nlohmann_json 3.10 REQUIRED)
+# mbedTLS for SHA-256 (MAVLink 2 signing); Debian ships no CMake config for 2.28.
+find_path(MBEDTLS_INCLUDE_DIR mbedtls/sha256.h REQUIRED)
+find_library(MBEDCRYPTO_LIBRARY mbedcrypto REQUIRED)
 
 file(GLOB platform_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp"
-  "${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp")
+  "${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/link/*.cpp")
 add_library(kestrel_platform STATIC ${platform_sources})
 target_include_directories(kestrel_platform PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
-target_link_libraries(kestrel_platform PUBLIC kestrel_core kestrel_hal)
+target_include_directories(kestrel_platform PRIVATE "${MBEDTLS_INCLUDE_DIR}")
+target_link_libraries(kestrel_platform PUBLIC kestrel_core kestrel_hal nlohmann_json::nlohmann_json
+                      "${MBEDCRYPTO_LIBRARY}")
 target_compile_definitions(kestrel_platform PUBLIC
   KESTREL_BOARD_PARAMS="${KESTREL_BOARD_DIR}/defaults.params")
 target_compile_options(kestrel_platform PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)
 
 add_executable(kestrel_info tools/kestrel_info.cpp)
 target_link_libraries(kestrel_info PRIVATE kestrel_platform)
+
+# The main job: one simulated mission and its report.
+add_executable(kestrel_sim tools/kestrel_sim.cpp)
+target_link_libraries(kestrel_sim PRIVATE kestrel_platform)
 
 if(KESTREL_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -30,9 +30,26 @@ function(kestrel_test_area area)
     TEST_FILTER "*Slow*" PROPERTIES LABELS "${area};slow")
 endfunction()
 
-foreach(area base math qp predict sim map search corridor traj backend sched tracker)
+foreach(area base math qp predict sim map search corridor traj backend sched tracker link)
   kestrel_test_area(${area})
 endforeach()
+
+# MAVLink interoperability against node-mavlink (an independent implementation, pinned in
+# tests/interop/package-lock.json and installed by scripts/setup.sh). Host only: node runs here.
+add_executable(mavlink_interop_tool interop/mavlink_interop_tool.cpp)
+target_link_libraries(mavlink_interop_tool PRIVATE kestrel_platform nlohmann_json::nlohmann_json)
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME interop.kestrel_to_node
+           COMMAND "${NODE_EXECUTABLE}" check_kestrel_frames.js $<TARGET_FILE:mavlink_interop_tool>
+                   "${CMAKE_CURRENT_BINARY_DIR}/interop_k2n"
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/interop")
+  add_test(NAME interop.node_to_kestrel
+           COMMAND "${NODE_EXECUTABLE}" check_node_frames.js $<TARGET_FILE:mavlink_interop_tool>
+                   "${CMAKE_CURRENT_BINARY_DIR}/interop_n2k"
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/interop")
+  set_tests_properties(interop.kestrel_to_node interop.node_to_kestrel PROPERTIES LABELS interop)
+endif()
 
 # Policy checks on the sources themselves (host only: they read files, they run no target code).
 if(NOT CMAKE_CROSSCOMPILING)
