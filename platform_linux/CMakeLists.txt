@@ -22,11 +22,19 @@ target_link_libraries(kestrel_info PRIVATE kestrel_platform)
 add_executable(kestrel_sim tools/kestrel_sim.cpp)
 target_link_libraries(kestrel_sim PRIVATE kestrel_platform)
 
+# The Table II tracking campaign (kestrel_bench track), also exercised by the sim tests; it
+# needs no benchmark library, so it is built in every configuration.
+add_library(kestrel_track_suite STATIC bench/suite_track.cpp bench/bench_stats.cpp)
+target_link_libraries(kestrel_track_suite PUBLIC kestrel_platform)
+target_compile_options(kestrel_track_suite PRIVATE -Wall -Wextra -Werror)
+
 if(KESTREL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp")
+  list(REMOVE_ITEM bench_sources "${CMAKE_CURRENT_SOURCE_DIR}/bench/suite_track.cpp"
+       "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_stats.cpp")
   add_executable(kestrel_bench ${bench_sources})
-  target_link_libraries(kestrel_bench PRIVATE kestrel_platform benchmark::benchmark
+  target_link_libraries(kestrel_bench PRIVATE kestrel_platform kestrel_track_suite benchmark::benchmark
                         nlohmann_json::nlohmann_json)
   target_compile_options(kestrel_bench PRIVATE -Wall -Wextra -Werror)
 endif()

@@ -34,6 +34,8 @@ foreach(area base math qp predict sim map search corridor traj backend sched tra
   kestrel_test_area(${area})
 endforeach()
 
+target_link_libraries(kestrel_test_sim PRIVATE kestrel_track_suite)
+
 # MAVLink interoperability against node-mavlink (an independent implementation, pinned in
 # tests/interop/package-lock.json and installed by scripts/setup.sh). Host only: node runs here.
 add_executable(mavlink_interop_tool interop/mavlink_interop_tool.cpp)

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 
 #include "base/reject_counter.hpp"
 #include "base/ring_buffer.hpp"
@@ -159,6 +160,12 @@ class Tracker {
     bool brake_from(Timestamp start);
     PlanOutcome escape(Timestamp start_time, const traj::KinematicState& start,
                        const map::OccupancyQuery& fenced);
+    bool retreat_from_target(Timestamp start_time, const traj::KinematicState& start,
+                             const predict::TargetPrediction& prediction,
+                             const map::OccupancyQuery& fenced);
+    bool commit_short_move(Timestamp start_time, const traj::KinematicState& start,
+                           const traj::KinematicState& to, const map::OccupancyQuery& map,
+                           double speed);
     bool stop_is_safe(const Trajectory& trajectory, const map::OccupancyQuery& map);
     void keep_flying_or_brake(Timestamp now);
     void enter(TrackerState next, TransitionReason reason, Timestamp now);

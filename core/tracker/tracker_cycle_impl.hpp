@@ -23,6 +23,18 @@ const CycleStatus& Tracker<Caps>::plan_cycle(Timestamp now) {
     if (airborne_state() && state_ != TrackerState::kTakeoff && committed_.covers(now)) {
         check = check_committed(committed_, fenced, now, config_.safety_step_s,
                                 config_.safety_max_samples);
+        // A trajectory that ends moving continues, if nothing else comes, as a brake from its
+        // end: that has to stay free too.
+        if (!check.collides) {
+            const traj::KinematicState end = committed_.planned_end_state();
+            BrakeConfig brake;
+            brake.brake_accel = config_.brake_accel;
+            brake.max_accel = config_.backend.max_accel;
+            if (end.v.norm() > 1.0e-3 && !plan_brake(end, fenced, brake).ok()) {
+                check.collides = true;
+                check.time_to_collision_s = (committed_.end_time() - now).seconds();
+            }
+        }
     }
     const bool safety_ok = !check.collides;
     status_.safety_ok = safety_ok;
@@ -248,21 +260,42 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
     if (!prediction.has_value()) return status_.outcome = PlanOutcome::kNoPrediction;
     const Timestamp start_time = now + Duration::from_seconds(config_.replan_latency_s);
     const traj::KinematicState start = plan_start(start_time);
-    const StandoffFuture goal(prediction, start_time, start.p,
-                              Standoff{config_.standoff_distance_m, config_.standoff_height_m},
-                              fence());
     const FencedMap fenced(map_, fence());
-    PlanOutcome outcome = pipeline_.plan_tracking(fenced, start, goal, candidate_, status_);
-    if (status_.search == search::SearchStatus::kStartOccupied ||
-        status_.corridor == corridor::CorridorStatus::kStartBlocked)
-        return status_.outcome = escape(start_time, start, fenced);
-    if (outcome == PlanOutcome::kCommitted) {
-        // A plan may not come nearer the person than the minimum; when the person already came
-        // nearer (walking at the vehicle), it may not come nearer than it starts.
-        const double starting = (prediction.position(start_time) - start.p).head<2>().norm();
-        const double allowed = std::min(config_.min_target_distance_m, starting - 1.0e-3);
-        if (min_target_distance(candidate_.view(), start_time, prediction, 0.05) < allowed)
+    // A plan may not come nearer the person than the minimum; when the person already comes
+    // nearer (walking at the vehicle), it must at least do better than flying on would.
+    double flying_on = std::numeric_limits<double>::infinity();
+    committed_.sample(start_time, 0.05, 200, [&](Timestamp t, const traj::KinematicState& s) {
+        const Timestamp clamped =
+            std::min(std::max(t, prediction.valid_from()), prediction.valid_until());
+        flying_on = std::min(flying_on, (prediction.position(clamped) - s.p).head<2>().norm());
+        return true;
+    });
+    const double allowed = std::min(config_.min_target_distance_m, flying_on + 1.0e-3);
+    PlanOutcome outcome = PlanOutcome::kNotPlanned;
+    // The stand-off plan first; if it passes too near the person, one retreat plan towards a
+    // point twice as far out (bounded work: at most two searches per cycle).
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        const double distance = config_.standoff_distance_m * (attempt == 0 ? 1.0 : 2.0);
+        const StandoffFuture goal(prediction, start_time, start.p,
+                                  Standoff{distance, config_.standoff_height_m}, fence());
+        outcome = pipeline_.plan_tracking(fenced, start, goal, candidate_, status_);
+        if (status_.search == search::SearchStatus::kStartOccupied ||
+            status_.corridor == corridor::CorridorStatus::kStartBlocked)
+            return status_.outcome = escape(start_time, start, fenced);
+        if (outcome == PlanOutcome::kCommitted &&
+            min_target_distance(candidate_.view(), start_time, prediction, 0.05) < allowed)
             outcome = PlanOutcome::kTooCloseToTarget;
+        if (outcome != PlanOutcome::kTooCloseToTarget) break;
+    }
+    if (outcome == PlanOutcome::kTooCloseToTarget) {
+        // No plan keeps away from the person: step straight back from them (checked free and
+        // within limits), or at least stop instead of flying on towards them.
+        ++counters_.plans_failed;
+        if (retreat_from_target(start_time, start, prediction, fenced)) {
+            return status_.outcome = PlanOutcome::kEscapeCommitted;
+        }
+        brake_from(start_time);
+        return status_.outcome = PlanOutcome::kTooCloseToTarget;
     }
     if (outcome == PlanOutcome::kCommitted && !stop_is_safe(candidate_, fenced))
         outcome = PlanOutcome::kNoSafeStop;
@@ -315,6 +348,52 @@ PlanOutcome Tracker<Caps>::plan_relocation(Timestamp now) {
 // margin's voxel rounding put the vehicle there): no planner starts from such a point, so move
 // to the nearest free point first, slowly, along a path that keeps the body itself off occupied
 // voxels. The planners take over from there in the next cycles.
+template <typename Caps>
+bool Tracker<Caps>::retreat_from_target(Timestamp start_time, const traj::KinematicState& start,
+                                        const predict::TargetPrediction& prediction,
+                                        const map::OccupancyQuery& fenced) {
+    // Where the person will be in a second, and a point the stand-off distance from there,
+    // directly away from them.
+    const Eigen::Vector3d person = prediction.position(
+        std::min(start_time + Duration::from_seconds(1.0), prediction.valid_until()));
+    Eigen::Vector2d away = (start.p - person).head<2>();
+    if (away.norm() < 1.0e-3) away = -start.v.head<2>();
+    if (away.norm() < 1.0e-3) away = Eigen::Vector2d(-1.0, 0.0);
+    away.normalize();
+    traj::KinematicState to;
+    to.p = clamp_into(
+        fence(),
+        Eigen::Vector3d(person.x() + away.x() * config_.standoff_distance_m,
+                        person.y() + away.y() * config_.standoff_distance_m, start.p.z()),
+        0.1);
+    return commit_short_move(start_time, start, to, fenced, 1.5);
+}
+
+// A single quintic to rest at `to`, committed only when every sample is free in `map`, its
+// acceleration within a_max and its speed within v_max.
+template <typename Caps>
+bool Tracker<Caps>::commit_short_move(Timestamp start_time, const traj::KinematicState& start,
+                                      const traj::KinematicState& to,
+                                      const map::OccupancyQuery& map, double speed) {
+    const double distance = (to.p - start.p).norm();
+    const double duration = std::max(0.8, 1.875 * distance / speed + start.v.norm() / 2.0);
+    const traj::PolynomialPiece piece = traj::boundary_quintic(start, to, duration);
+    const int steps = static_cast<int>(std::ceil(duration / 0.02));
+    for (int k = 0; k <= steps; ++k) {
+        const traj::KinematicState s = piece.state(duration * k / steps);
+        if (!map.is_free(s.p) || s.a.norm() > config_.backend.max_accel ||
+            s.v.norm() > config_.backend.max_speed) {
+            return false;
+        }
+    }
+    candidate_.clear();
+    if (!candidate_.push_back(piece.coeffs, piece.duration)) return false;
+    committed_.commit(candidate_, start_time);
+    braking_ = true;  // it ends at rest and is not a tracking plan
+    ++counters_.escapes;
+    return true;
+}
+
 template <typename Caps>
 PlanOutcome Tracker<Caps>::escape(Timestamp start_time, const traj::KinematicState& start,
                                   const map::OccupancyQuery& fenced) {

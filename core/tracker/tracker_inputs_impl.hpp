@@ -109,9 +109,10 @@ map::IntegrationReport Tracker<Caps>::on_depth_frame(map::DepthFrame& frame) {
     return map_.integrate(frame);
 }
 
-// Along the trajectory while moving (the depth camera sees where the vehicle goes); when slow,
-// towards where the target is (or was last seen); in HOLD with the target lost, turning on the
-// spot so the camera array sweeps all around. Or always towards the target (kFaceTarget).
+// Along the trajectory while moving (the depth camera sees where the vehicle goes), but never
+// with the target farther off the heading than the camera array covers; when slow, towards
+// where the target is (or was last seen); in HOLD with the target lost, turning on the spot so
+// the camera array sweeps all around. Or always towards the target (kFaceTarget).
 template <typename Caps>
 double Tracker<Caps>::wanted_yaw(Timestamp now, const traj::KinematicState& s) const {
     const double current = yaw_.yaw();
@@ -123,10 +124,21 @@ double Tracker<Caps>::wanted_yaw(Timestamp now, const traj::KinematicState& s) c
     if (config_.yaw_mode == YawMode::kFaceTarget)
         return target_known ? heading_of(to_target.x(), to_target.y(), current, 0.3) : current;
     if (state_ == TrackerState::kHold && !target_ready(now)) return wrap_angle(current + 1.0);
-    if (s.v.head<2>().norm() >= config_.yaw_along_speed)
-        return heading_of(s.v.x(), s.v.y(), current, 0.3);
-    if (target_known) return heading_of(to_target.x(), to_target.y(), current, 0.3);
-    return current;
+    if (!target_known) {
+        return s.v.head<2>().norm() >= config_.yaw_along_speed
+                   ? heading_of(s.v.x(), s.v.y(), current, 0.3)
+                   : current;
+    }
+    const double towards_target = heading_of(to_target.x(), to_target.y(), current, 0.3);
+    if (s.v.head<2>().norm() < config_.yaw_along_speed) return towards_target;
+    // Along the trajectory, turned just enough that the target stays inside the camera
+    // array's horizontal coverage (the depth camera then still looks roughly ahead).
+    const double along = heading_of(s.v.x(), s.v.y(), current, 0.3);
+    const double off = wrap_angle(towards_target - along);
+    const double limit = config_.yaw_target_keep_rad;
+    if (off > limit) return wrap_angle(towards_target - limit);
+    if (off < -limit) return wrap_angle(towards_target + limit);
+    return along;
 }
 
 template <typename Caps>

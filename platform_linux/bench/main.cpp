@@ -5,6 +5,7 @@
 #include "suite_backend.hpp"
 #include "suite_map.hpp"
 #include "suite_search.hpp"
+#include "suite_track.hpp"
 #include "suites.hpp"
 
 namespace {
@@ -23,6 +24,8 @@ const Suite kSuites[] = {
      kestrel::bench::run_search_suite},
     {"backend", "spatial-temporal trajectory optimization in a corridor (--quick)",
      kestrel::bench::run_backend_suite},
+    {"track", "closed-loop simulated missions, paper Table II (--quick: 3 per scenario)",
+     kestrel::bench::run_track_suite},
 };
 
 int usage() {
