@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job, end to end on this machine: set up what is missing, build the host release, and
-# run the largest piece of Kestrel that exists. Until the closed-loop simulator lands
-# (kestrel_sim), that is the board report and the target-prediction benchmark (paper Table I).
+# fly the default simulated mission (the paper's medium case: a random 140-obstacle forest, a
+# runner at 1.5 / 2.9 m/s mean / max, 40 s), then say where its report is.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -9,9 +9,10 @@ cmake --preset host >/dev/null
 cmake --build --preset host -j "$(nproc)"
 echo
 echo "== kestrel_info: the board this build is for, its footprint and parameters"
-build/host/bin/kestrel_info
+build/host/bin/kestrel_info | head -n 40
 echo
-echo "== kestrel_bench predict --quick: target motion prediction, the paper's Table I protocol"
-echo "   (the closed-loop simulator is not built yet; this is the largest end-to-end piece that exists;"
-echo "    the full table is 'build/host/bin/kestrel_bench predict', see docs/benchmarks.md)"
-build/host/bin/kestrel_bench predict --quick
+echo "== kestrel_sim: one closed-loop mission (scenario, seed and duration can be chosen: --help)"
+report_dir="${KESTREL_REPORT_DIR:-$PWD/kestrel-report}"
+build/host/bin/kestrel_sim --report "$report_dir"
+echo
+echo "open $report_dir/report.html in a browser for the map, the paths and the timing plots"

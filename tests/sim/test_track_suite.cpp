@@ -64,7 +64,7 @@ std::vector<std::string> tiny(std::vector<std::string> more) {
 }
 
 // One whole run on two threads and the same two missions as two shards, flown once per suite.
-class TrackSuite : public ::testing::Test {
+class TrackSuiteSlow : public ::testing::Test {
   protected:
     static void SetUpTestSuite() {
         whole = new SuiteRun(run_track(tiny({"--jobs", "2", "--missions-out", scratch("whole")})));
@@ -82,9 +82,9 @@ class TrackSuite : public ::testing::Test {
     static SuiteRun* shard1;
 };
 
-SuiteRun* TrackSuite::whole = nullptr;
-SuiteRun* TrackSuite::shard0 = nullptr;
-SuiteRun* TrackSuite::shard1 = nullptr;
+SuiteRun* TrackSuiteSlow::whole = nullptr;
+SuiteRun* TrackSuiteSlow::shard0 = nullptr;
+SuiteRun* TrackSuiteSlow::shard1 = nullptr;
 
 TEST(TrackShards, ParseAndPartition) {
     TrackShard shard;
@@ -111,7 +111,7 @@ TEST(TrackShards, ParseAndPartition) {
     EXPECT_EQ(seeds.size(), 900u);
 }
 
-TEST_F(TrackSuite, RunsAndWritesOneLinePerMission) {
+TEST_F(TrackSuiteSlow, RunsAndWritesOneLinePerMission) {
     ASSERT_EQ(whole->rc, 0) << whole->text;
     ASSERT_EQ(whole->rows.size(), 1u);
     const nlohmann::json& row = whole->rows[0];
@@ -140,7 +140,7 @@ TEST_F(TrackSuite, RunsAndWritesOneLinePerMission) {
     EXPECT_EQ(s1[0]["mission"], 1);
 }
 
-TEST_F(TrackSuite, MergeOfShardsEqualsSingleRun) {
+TEST_F(TrackSuiteSlow, MergeOfShardsEqualsSingleRun) {
     ASSERT_EQ(whole->rc, 0) << whole->text;
     const SuiteRun merged = run_track({"--merge", scratch("s0"), scratch("s1")});
     ASSERT_EQ(merged.rc, 0) << merged.text;
@@ -151,7 +151,7 @@ TEST_F(TrackSuite, MergeOfShardsEqualsSingleRun) {
     EXPECT_EQ(again.rows, whole->rows);
 }
 
-TEST_F(TrackSuite, DeterministicOutsideWallClockAcrossRuns) {
+TEST_F(TrackSuiteSlow, DeterministicOutsideWallClockAcrossRuns) {
     ASSERT_EQ(shard0->rc, 0) << shard0->text;
     ASSERT_EQ(shard1->rc, 0) << shard1->text;
     // The shards flew the whole run's missions again, on one thread instead of two.
@@ -167,7 +167,7 @@ TEST_F(TrackSuite, DeterministicOutsideWallClockAcrossRuns) {
               whole_lines[0]["tracking_rate"]);
 }
 
-TEST_F(TrackSuite, BadArgumentsRejectedWithAMessage) {
+TEST_F(TrackSuiteSlow, BadArgumentsRejectedWithAMessage) {
     {
         std::ofstream bad(scratch("bad"));
         bad << "{\"scenario\": \"simple\", \"mission\": 0}\n";
