@@ -26,7 +26,7 @@
     X(double, tracker_yaw_accel_max, 6.0, 0.1, 100.0, "yaw-acceleration limit, rad/s^2")       \
     X(double, tracker_yaw_along_speed, 0.8, 0.0, 50.0,                                         \
       "mode 0: face along the trajectory above this speed, towards the target below it")       \
-    X(double, tracker_yaw_target_keep_rad, 1.3, 0.0, 3.2,                                        \
+    X(double, tracker_yaw_target_keep_rad, 1.3, 0.0, 3.2,                                      \
       "mode 0: at most this far off the heading may the target be (camera coverage - margin)") \
     X(double, tracker_brake_accel, 3.5, 0.5, 50.0, "deceleration of braking trajectories")     \
     X(double, tracker_safety_step_s, 0.01, 0.001, 0.1,                                         \
