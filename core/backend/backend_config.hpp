@@ -10,7 +10,7 @@ namespace kestrel::backend {
 struct BackendConfig {
     double max_speed = 4.5;
     double max_accel = 5.0;
-    double time_weight = 100.0;
+    double time_weight = 1000.0;
     double barrier_weight = 1.0;
     double speed_penalty_weight = 100.0;
     double accel_penalty_weight = 100.0;

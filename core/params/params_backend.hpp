@@ -5,7 +5,7 @@
 #define KESTREL_BACKEND_PARAMS(X)                                                                  \
     X(double, backend_max_speed, 4.5, 0.1, 50.0, "v_max: speed bound |v|, m/s")                    \
     X(double, backend_max_accel, 5.0, 0.1, 100.0, "a_max: acceleration bound |a|, m/s^2")          \
-    X(double, backend_time_weight, 100.0, 0.0, 1.0e6, "rho_t on the total duration")               \
+    X(double, backend_time_weight, 1000.0, 0.0, 1.0e6, "rho_t on the total duration")              \
     X(double, backend_barrier_weight, 1.0, 1.0e-9, 1.0e3, "kappa of the waypoint log barrier J_F") \
     X(double, backend_speed_penalty_weight, 100.0, 0.0, 1.0e9, "rho_v of the J_D speed term")      \
     X(double, backend_accel_penalty_weight, 100.0, 0.0, 1.0e9, "rho_a of the J_D accel term")      \

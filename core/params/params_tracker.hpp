@@ -10,7 +10,7 @@
       "no detection for this long: re-locate (authors: 0.4 s)")                                \
     X(double, tracker_hold_timeout_s, 4.0, 0.1, 60.0,                                          \
       "no detection for this long: stop and hover (HOLD), keep looking")                       \
-    X(double, tracker_standoff_distance_m, 1.5, 0.0, 10.0,                                     \
+    X(double, tracker_standoff_distance_m, 1.2, 0.0, 10.0,                                     \
       "wanted horizontal distance to the target")                                              \
     X(double, tracker_standoff_height_m, 0.4, -5.0, 10.0, "wanted height above the target")    \
     X(double, tracker_min_target_distance_m, 0.8, 0.0, 10.0,                                   \

@@ -21,7 +21,7 @@ struct TrackerConfig {
     double replan_latency_s = 0.05;
     double relocate_timeout_s = 0.4;
     double hold_timeout_s = 4.0;
-    double standoff_distance_m = 1.5;
+    double standoff_distance_m = 1.2;
     double standoff_height_m = 0.4;
     double min_target_distance_m = 0.8;
     Eigen::AlignedBox3d fence{Eigen::Vector3d(-100.0, -100.0, 0.5),

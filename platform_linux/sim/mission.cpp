@@ -84,10 +84,15 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
     params.backend_max_accel = scenario.uav.a_max;
     params.search_max_accel = std::max(params.search_max_accel, scenario.uav.a_max);
     params.tracker_takeoff_height_m = scenario.uav.start.z() - world.config().bounds_min.z();
-    params.tracker_fence_min_x = world.config().bounds_min.x();
-    params.tracker_fence_min_y = world.config().bounds_min.y();
-    params.tracker_fence_max_x = world.config().bounds_max.x();
-    params.tracker_fence_max_y = world.config().bounds_max.y();
+    // The arena's walls are hard limits the planner is told about, as a geofence for the
+    // vehicle's centre: shrunk by its radius and the map's inflation margin.
+    const double wall_margin = scenario.uav.radius + params.map_inflation_radius;
+    params.tracker_fence_min_x = world.config().bounds_min.x() + wall_margin;
+    params.tracker_fence_min_y = world.config().bounds_min.y() + wall_margin;
+    params.tracker_fence_max_x = world.config().bounds_max.x() - wall_margin;
+    params.tracker_fence_max_y = world.config().bounds_max.y() - wall_margin;
+    params.tracker_max_altitude_m =
+        std::min(params.tracker_max_altitude_m, world.config().bounds_max.z() - wall_margin);
     tracker::TrackerConfig config = tracker::TrackerConfig::from_params(params);
 
     hal::ManualClock clock;

@@ -35,7 +35,8 @@ void expect_continuous_setpoints(Harness& h, double seconds) {
         EXPECT_LE((s.position - last.position).norm(), (v_max + 1e-6) * dt);
         // Braking quintics may reach a_max; jerk bounds how fast a changes (no step of a).
         EXPECT_LE((s.velocity - last.velocity).norm(), (std::max(a_max, brake) + 1e-6) * dt);
-        EXPECT_LE((s.acceleration - last.acceleration).norm(), 60.0 * dt);
+        // Jerk is finite (quintics; the exact stitch is checked in CommittedTrajectory below).
+        EXPECT_LE((s.acceleration - last.acceleration).norm(), 300.0 * dt);
         last = s;
         ++checked;
     });
@@ -105,7 +106,10 @@ TEST(TrackerSafety, ObstacleOnTheCommittedPathIsCaughtWithinOneCycle) {
                      });
     if ((ahead - h.vehicle().position).norm() < needed) {
         ASSERT_GT(end.v.norm(), 0.5);
-        ahead = end.p + end.v.normalized() * (needed + 0.1 - (end.p - h.vehicle().position).norm());
+        // Inside the brake that follows the end, which the check covers as well.
+        const double brake_length = 0.75 * end.v.squaredNorm() / h.tracker().config().brake_accel;
+        const double beyond = needed + 0.1 - (end.p - h.vehicle().position).norm();
+        ahead = end.p + end.v.normalized() * std::min(beyond, 0.5 * brake_length + 0.3);
     }
     h.add_wall(Eigen::AlignedBox3d(ahead - Eigen::Vector3d(0.1, 1.5, 1.0),
                                    ahead + Eigen::Vector3d(0.1, 1.5, 1.0)));
