@@ -15,6 +15,19 @@ target_compile_definitions(kestrel_platform PUBLIC
   KESTREL_BOARD_PARAMS="${KESTREL_BOARD_DIR}/defaults.params")
 target_compile_options(kestrel_platform PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)
 
+# Target cameras on Linux: V4L2 capture and AprilTag 3 (Debian libapriltag-dev; its CMake config
+# hard-codes the host's library path, so it is found by hand). Threads run outside the core loop.
+find_path(APRILTAG_INCLUDE_DIR apriltag/apriltag.h REQUIRED)
+find_library(APRILTAG_LIBRARY NAMES apriltag libapriltag.so.3 REQUIRED)
+find_package(Threads REQUIRED)
+file(GLOB camera_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/camera/*.cpp")
+add_library(kestrel_camera STATIC ${camera_sources})
+target_include_directories(kestrel_camera PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
+target_include_directories(kestrel_camera SYSTEM PUBLIC "${APRILTAG_INCLUDE_DIR}")
+target_link_libraries(kestrel_camera PUBLIC kestrel_core kestrel_hal "${APRILTAG_LIBRARY}"
+                      Threads::Threads m)
+target_compile_options(kestrel_camera PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)
+
 add_executable(kestrel_info tools/kestrel_info.cpp)
 target_link_libraries(kestrel_info PRIVATE kestrel_platform)
 

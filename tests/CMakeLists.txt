@@ -35,6 +35,7 @@ foreach(area base math qp predict sim map search corridor traj backend sched tra
 endforeach()
 
 target_link_libraries(kestrel_test_sim PRIVATE kestrel_track_suite)
+kestrel_test_area(camera kestrel_camera)
 
 # MAVLink interoperability against node-mavlink (an independent implementation, pinned in
 # tests/interop/package-lock.json and installed by scripts/setup.sh). Host only: node runs here.
