@@ -5,7 +5,8 @@ find_path(MBEDTLS_INCLUDE_DIR mbedtls/sha256.h REQUIRED)
 find_library(MBEDCRYPTO_LIBRARY mbedcrypto REQUIRED)
 
 file(GLOB platform_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp"
-  "${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/link/*.cpp")
+  "${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/link/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/hil/*.cpp")
 add_library(kestrel_platform STATIC ${platform_sources})
 target_include_directories(kestrel_platform PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_include_directories(kestrel_platform PRIVATE "${MBEDTLS_INCLUDE_DIR}")
@@ -34,6 +35,12 @@ target_link_libraries(kestrel_info PRIVATE kestrel_platform)
 # The main job: one simulated mission and its report.
 add_executable(kestrel_sim tools/kestrel_sim.cpp)
 target_link_libraries(kestrel_sim PRIVATE kestrel_platform)
+
+# The flight executable, and the host side of hardware-in-the-loop (docs/hil.md).
+add_executable(kestrel_flight tools/kestrel_flight.cpp)
+target_link_libraries(kestrel_flight PRIVATE kestrel_platform)
+add_executable(kestrel_hil_host tools/kestrel_hil_host.cpp)
+target_link_libraries(kestrel_hil_host PRIVATE kestrel_platform)
 
 # The Table II tracking campaign (kestrel_bench track), also exercised by the sim tests; it
 # needs no benchmark library, so it is built in every configuration.

@@ -30,12 +30,26 @@ function(kestrel_test_area area)
     TEST_FILTER "*Slow*" PROPERTIES LABELS "${area};slow")
 endfunction()
 
-foreach(area base math qp predict sim map search corridor traj backend sched tracker link)
+foreach(area base math qp predict sim map search corridor traj backend sched tracker link hil)
   kestrel_test_area(${area})
 endforeach()
 
 target_link_libraries(kestrel_test_sim PRIVATE kestrel_track_suite)
 kestrel_test_area(camera kestrel_camera)
+
+# A short lockstep HIL mission: kestrel_hil_host (always the host build) against kestrel_flight
+# over a pseudo-terminal and a Unix socket; in cross builds the flight side runs under qemu.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME hil.mission COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/hil/run_hil_mission.sh"
+           $<TARGET_FILE:kestrel_hil_host> $<TARGET_FILE:kestrel_flight>)
+else()
+  set(KESTREL_HIL_HOST "${PROJECT_SOURCE_DIR}/build/host/bin/kestrel_hil_host" CACHE FILEPATH
+      "the host build's kestrel_hil_host, for the cross HIL test")
+  add_test(NAME hil.mission COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/hil/run_hil_mission.sh"
+           "${KESTREL_HIL_HOST}" $<TARGET_FILE:kestrel_flight> ${CMAKE_CROSSCOMPILING_EMULATOR})
+endif()
+set_tests_properties(hil.mission PROPERTIES LABELS hil TIMEOUT 300
+                     ENVIRONMENT "HIL_DURATION=4;HIL_MIN_TRACKING=0.6")
 
 # MAVLink interoperability against node-mavlink (an independent implementation, pinned in
 # tests/interop/package-lock.json and installed by scripts/setup.sh). Host only: node runs here.

@@ -164,7 +164,7 @@ class Tracker {
                              const predict::TargetPrediction& prediction,
                              const map::OccupancyQuery& fenced);
     bool commit_short_move(Timestamp start_time, const traj::KinematicState& start,
-                           const traj::KinematicState& to, const map::OccupancyQuery& map,
+                           const traj::KinematicState& to, const map::OccupancyQuery* map,
                            double speed);
     bool stop_is_safe(const Trajectory& trajectory, const map::OccupancyQuery& map);
     void keep_flying_or_brake(Timestamp now);

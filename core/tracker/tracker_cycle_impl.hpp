@@ -366,22 +366,29 @@ bool Tracker<Caps>::retreat_from_target(Timestamp start_time, const traj::Kinema
         Eigen::Vector3d(person.x() + away.x() * config_.standoff_distance_m,
                         person.y() + away.y() * config_.standoff_distance_m, start.p.z()),
         0.1);
-    return commit_short_move(start_time, start, to, fenced, 1.5);
+    return commit_short_move(start_time, start, to, &fenced, 1.5);
 }
 
-// A single quintic to rest at `to`, committed only when every sample is free in `map`, its
+// A single quintic to rest at `to`, committed only when every sample is clear (see below), its
 // acceleration within a_max and its speed within v_max.
 template <typename Caps>
 bool Tracker<Caps>::commit_short_move(Timestamp start_time, const traj::KinematicState& start,
                                       const traj::KinematicState& to,
-                                      const map::OccupancyQuery& map, double speed) {
+                                      const map::OccupancyQuery* map, double speed) {
     const double distance = (to.p - start.p).norm();
     const double duration = std::max(0.8, 1.875 * distance / speed + start.v.norm() / 2.0);
     const traj::PolynomialPiece piece = traj::boundary_quintic(start, to, duration);
     const int steps = static_cast<int>(std::ceil(duration / 0.02));
     for (int k = 0; k <= steps; ++k) {
         const traj::KinematicState s = piece.state(duration * k / steps);
-        if (!map.is_free(s.p) || s.a.norm() > config_.backend.max_accel ||
+        // With a map: free in it. Without (leaving an obstacle's margin, where nothing is free):
+        // the body itself clear of occupied voxels by half the margin.
+        const bool clear = map != nullptr ? map->is_free(s.p)
+                                          : map_.voxel_state(s.p) != map::VoxelState::kOccupied &&
+                                                map_.nearest_occupied_distance(
+                                                    s.p, config_.map.inflation_radius) >=
+                                                    0.5 * config_.map.inflation_radius;
+        if (!clear || s.a.norm() > config_.backend.max_accel ||
             s.v.norm() > config_.backend.max_speed) {
             return false;
         }
@@ -400,29 +407,13 @@ PlanOutcome Tracker<Caps>::escape(Timestamp start_time, const traj::KinematicSta
     ++counters_.plans_failed;
     Eigen::Vector3d goal;
     if (!find_escape_point(fenced, start.p, 2.0 * config_.map.inflation_radius,
-                           2.0 * config_.corridor.overlap_m, goal))
+                           2.0 * config_.corridor.overlap_m, goal)) {
         return PlanOutcome::kSearchFailed;
+    }
     traj::KinematicState to;
     to.p = goal;
-    const double distance = (goal - start.p).norm();
-    const double duration = std::max(0.8, 1.875 * distance / 0.5 + 2.0 * start.v.norm());
-    const traj::PolynomialPiece piece = traj::boundary_quintic(start, to, duration);
-    const int steps = static_cast<int>(std::ceil(duration / 0.02));
-    for (int k = 0; k <= steps; ++k) {
-        const traj::KinematicState s = piece.state(duration * k / steps);
-        if (map_.voxel_state(s.p) == map::VoxelState::kOccupied ||
-            map_.nearest_occupied_distance(s.p, config_.map.inflation_radius) <
-                0.5 * config_.map.inflation_radius ||
-            s.a.norm() > config_.backend.max_accel) {
-            return PlanOutcome::kSearchFailed;
-        }
-    }
-    candidate_.clear();
-    if (!candidate_.push_back(piece.coeffs, piece.duration)) return PlanOutcome::kSearchFailed;
-    committed_.commit(candidate_, start_time);
-    braking_ = true;  // like a brake: it ends at rest and is not a tracking plan
-    ++counters_.escapes;
-    return PlanOutcome::kEscapeCommitted;
+    return commit_short_move(start_time, start, to, nullptr, 0.5) ? PlanOutcome::kEscapeCommitted
+                                                                  : PlanOutcome::kSearchFailed;
 }
 
 // No new plan this cycle: the committed trajectory keeps flying, unless it ends soon while

@@ -14,6 +14,7 @@
 #include "platform_linux/hil/hil_socket.hpp"
 #include "platform_linux/hil/pseudo_terminal.hpp"
 #include "platform_linux/sim/collision.hpp"
+#include "platform_linux/sim/mission.hpp"
 #include "platform_linux/sim/sim_autopilot.hpp"
 #include "platform_linux/sim/sim_depth_camera.hpp"
 #include "platform_linux/sim/sim_target_cameras.hpp"
@@ -26,9 +27,8 @@ constexpr Duration kStep = Duration::from_ms(5);  // the flight side's 200 Hz ti
 constexpr double kTrackingThreshold = 3.0;        // m, the paper's r_t
 constexpr double kArriveTolerance = 0.3;          // m: take-off done (the tracker's test)
 
-// The scenario's vehicle limits, take-off height and fence as kestrel_flight parameters: the
-// overrides sim::run_mission applies to its Params before building the tracker (keep the two in
-// step). Parameters this build does not know are left out.
+// The scenario's decisions (sim::mission_params) as a kestrel_flight parameter file: every
+// parameter whose value differs from the board's.
 bool write_flight_params(const sim::Scenario& s, const sim::World& world, const Params& board,
                          const std::string& path, std::string& error) {
     std::ofstream out(path);
@@ -37,27 +37,12 @@ bool write_flight_params(const sim::Scenario& s, const sim::World& world, const 
         return false;
     }
     out.precision(17);
-    const auto& c = world.config();
-    // The arena's walls as a geofence for the vehicle's centre.
-    const double margin = s.uav.radius + board.map_inflation_radius;
-    const auto line = [&](const char* name, double value) {
-        if (find_param(name, std::strlen(name)) < param_count())
-            out << name << " " << value << "\n";
-    };
+    const Params mission = sim::mission_params(s, world, board);
     out << "# Written by kestrel_hil_host for scenario `" << s.name << "`\n";
-    line("search_max_speed", std::max(board.search_max_speed, s.uav.v_max));
-    line("backend_max_speed", s.uav.v_max);
-    line("backend_max_accel", s.uav.a_max);
-    line("search_max_accel", std::max(board.search_max_accel, s.uav.a_max));
-    line("tracker_takeoff_height_m", s.uav.start.z() - c.bounds_min.z());
-    line("tracker_fence_min_x", c.bounds_min.x() + margin);
-    line("tracker_fence_min_y", c.bounds_min.y() + margin);
-    line("tracker_fence_max_x", c.bounds_max.x() - margin);
-    line("tracker_fence_max_y", c.bounds_max.y() - margin);
-    const char* kMaxAltitude = "tracker_max_altitude_m";
-    const std::size_t altitude = find_param(kMaxAltitude, std::strlen(kMaxAltitude));
-    if (altitude < param_count())
-        line(kMaxAltitude, std::min(param_value(board, altitude), c.bounds_max.z() - margin));
+    for (std::size_t i = 0; i < param_count(); ++i) {
+        const double value = param_value(mission, i);
+        if (value != param_value(board, i)) out << param_spec(i).name << " " << value << "\n";
+    }
     return static_cast<bool>(out);
 }
 

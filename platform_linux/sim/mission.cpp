@@ -70,22 +70,13 @@ struct MissionClock {
 
 }  // namespace
 
-MissionResult run_mission(const Scenario& scenario, const Params& params_in,
-                          const MissionOptions& options) {
-    const auto wall_start = std::chrono::steady_clock::now();
-    ScenarioSetup setup = build_scenario(scenario);
-    const World& world = setup.world;
-    const TargetPath& target = *setup.target;
-
-    // The scenario's vehicle limits and start height are the planner's.
-    Params params = params_in;
+Params mission_params(const Scenario& scenario, const World& world, const Params& board) {
+    Params params = board;
     params.search_max_speed = std::max(params.search_max_speed, scenario.uav.v_max);
     params.backend_max_speed = scenario.uav.v_max;
     params.backend_max_accel = scenario.uav.a_max;
     params.search_max_accel = std::max(params.search_max_accel, scenario.uav.a_max);
     params.tracker_takeoff_height_m = scenario.uav.start.z() - world.config().bounds_min.z();
-    // The arena's walls are hard limits the planner is told about, as a geofence for the
-    // vehicle's centre: shrunk by its radius and the map's inflation margin.
     const double wall_margin = scenario.uav.radius + params.map_inflation_radius;
     params.tracker_fence_min_x = world.config().bounds_min.x() + wall_margin;
     params.tracker_fence_min_y = world.config().bounds_min.y() + wall_margin;
@@ -93,6 +84,17 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
     params.tracker_fence_max_y = world.config().bounds_max.y() - wall_margin;
     params.tracker_max_altitude_m =
         std::min(params.tracker_max_altitude_m, world.config().bounds_max.z() - wall_margin);
+    return params;
+}
+
+MissionResult run_mission(const Scenario& scenario, const Params& params_in,
+                          const MissionOptions& options) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    ScenarioSetup setup = build_scenario(scenario);
+    const World& world = setup.world;
+    const TargetPath& target = *setup.target;
+
+    const Params params = mission_params(scenario, world, params_in);
     tracker::TrackerConfig config = tracker::TrackerConfig::from_params(params);
 
     hal::ManualClock clock;

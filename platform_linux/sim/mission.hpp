@@ -76,6 +76,11 @@ struct MissionResult {
     MissionTrace trace;
 };
 
+// The board's parameters with what a scenario decides: the vehicle's limits and take-off height,
+// and the arena's walls as the geofence (shrunk by the body radius and the inflation margin).
+// One place for the simulator and the HIL host.
+Params mission_params(const Scenario& scenario, const World& world, const Params& board);
+
 // Flies `scenario` with `params` (the board's defaults with overrides). Throws
 // std::runtime_error only for scenarios that cannot be built.
 MissionResult run_mission(const Scenario& scenario, const Params& params,
