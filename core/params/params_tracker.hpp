@@ -28,6 +28,8 @@
       "mode 0: face along the trajectory above this speed, towards the target below it")       \
     X(double, tracker_yaw_target_keep_rad, 1.3, 0.0, 3.2,                                      \
       "mode 0: at most this far off the heading may the target be (camera coverage - margin)") \
+    X(double, tracker_yaw_max_off_path_rad, 0.5, 0.0, 3.2,                                     \
+      "mode 0: largest turn off the direction of travel (inside the depth camera's view)")     \
     X(double, tracker_brake_accel, 3.5, 0.5, 50.0, "deceleration of braking trajectories")     \
     X(double, tracker_safety_step_s, 0.01, 0.001, 0.1,                                         \
       "sample step of the per-cycle collision check of the committed trajectory")              \

@@ -21,6 +21,7 @@ TrackerConfig TrackerConfig::from_params(const Params& params) {
     c.yaw_accel_max = params.tracker_yaw_accel_max;
     c.yaw_along_speed = params.tracker_yaw_along_speed;
     c.yaw_target_keep_rad = params.tracker_yaw_target_keep_rad;
+    c.yaw_max_off_path_rad = params.tracker_yaw_max_off_path_rad;
     c.brake_accel = params.tracker_brake_accel;
     c.safety_step_s = params.tracker_safety_step_s;
     c.safety_max_samples = params.tracker_safety_max_samples;

@@ -31,6 +31,7 @@ struct TrackerConfig {
     double yaw_accel_max = 6.0;
     double yaw_along_speed = 0.8;
     double yaw_target_keep_rad = 1.3;
+    double yaw_max_off_path_rad = 0.5;
     double brake_accel = 3.5;
     double safety_step_s = 0.01;
     int safety_max_samples = 800;

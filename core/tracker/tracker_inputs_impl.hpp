@@ -133,12 +133,14 @@ double Tracker<Caps>::wanted_yaw(Timestamp now, const traj::KinematicState& s) c
     if (s.v.head<2>().norm() < config_.yaw_along_speed) return towards_target;
     // Along the trajectory, turned just enough that the target stays inside the camera
     // array's horizontal coverage (the depth camera then still looks roughly ahead).
+    // The turn is capped so the direction of travel stays inside the depth camera's view: the
+    // map must see where the vehicle goes (the target may then leave the array's coverage).
     const double along = heading_of(s.v.x(), s.v.y(), current, 0.3);
     const double off = wrap_angle(towards_target - along);
-    const double limit = config_.yaw_target_keep_rad;
-    if (off > limit) return wrap_angle(towards_target - limit);
-    if (off < -limit) return wrap_angle(towards_target + limit);
-    return along;
+    const double excess = std::abs(off) - config_.yaw_target_keep_rad;
+    if (excess <= 0.0) return along;
+    const double turn = std::min(excess, config_.yaw_max_off_path_rad);
+    return wrap_angle(along + (off > 0.0 ? turn : -turn));
 }
 
 template <typename Caps>
