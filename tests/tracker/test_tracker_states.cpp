@@ -143,7 +143,7 @@ TEST(TrackerStates, EstimatorResetReanchorsWithoutAJump) {
     h.reset_offset = offset;
     // The target is seen in the vehicle's frame, so it moves with the new frame too.
     const auto old_target = h.target;
-    h.target = [old_target, offset](double t) { return old_target(t) + offset; };
+    h.target = [old_target, offset](double t) -> Eigen::Vector3d { return old_target(t) + offset; };
     h.run(0.02);
     const hal::Setpoint after = h.link().setpoints().back();
     // Continuous in the new frame: the step is the offset plus at most the flown distance.
