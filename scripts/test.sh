@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets up (if needed), builds and runs every test: host, host with sanitizers, aarch64 under
-# qemu, and the armhf cross build (its tests under qemu too, skipping the `slow` label).
+# qemu, and the armhf cross build (its tests under qemu too, skipping tests named *Slow*).
 # Prints each ctest summary and how long every stage took; exits non-zero on any failure.
 set -uo pipefail
 cd "$(dirname "$0")/.."

@@ -1,6 +1,7 @@
 # One test executable per area (compile time is what dominates CI), every test registered with
 # ctest under a label naming its area. Tests whose name contains "Slow" also get the label
-# `slow`, which the qemu runs skip.
+# `slow`; the qemu test presets skip them by name (label filters do not see the labels of tests
+# discovered at test time, DISCOVERY_MODE PRE_TEST).
 find_package(GTest REQUIRED)
 
 add_library(kestrel_alloc_guard OBJECT support/alloc_guard.cpp)
