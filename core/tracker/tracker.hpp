@@ -158,6 +158,8 @@ class Tracker {
     PlanOutcome plan_towards_target(Timestamp now);
     PlanOutcome plan_relocation(Timestamp now);
     bool brake_from(Timestamp start);
+    PlanOutcome commit_plan(PlanOutcome outcome, Timestamp start_time,
+                            const map::OccupancyQuery& fenced);
     PlanOutcome escape(Timestamp start_time, const traj::KinematicState& start,
                        const map::OccupancyQuery& fenced);
     bool retreat_from_target(Timestamp start_time, const traj::KinematicState& start,

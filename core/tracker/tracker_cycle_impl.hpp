@@ -297,16 +297,7 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
         brake_from(start_time);
         return status_.outcome = PlanOutcome::kTooCloseToTarget;
     }
-    if (outcome == PlanOutcome::kCommitted && !stop_is_safe(candidate_, fenced))
-        outcome = PlanOutcome::kNoSafeStop;
-    if (outcome == PlanOutcome::kCommitted) {
-        committed_.commit(candidate_, start_time);
-        braking_ = false;
-        ++counters_.plans_committed;
-    } else {
-        ++counters_.plans_failed;
-    }
-    return status_.outcome = outcome;
+    return commit_plan(outcome, start_time, fenced);
 }
 
 template <typename Caps>
@@ -329,11 +320,19 @@ PlanOutcome Tracker<Caps>::plan_relocation(Timestamp now) {
     PlanOutcome outcome = pipeline_.plan_relocating(fenced, start, goal,
                                                     prediction.has_value() ? &predicted : nullptr,
                                                     end_velocity, candidate_, status_);
-    if (outcome == PlanOutcome::kCommitted && !stop_is_safe(candidate_, fenced))
-        outcome = PlanOutcome::kNoSafeStop;
     if (status_.grid == search::GridStatus::kStartOccupied ||
         status_.corridor == corridor::CorridorStatus::kStartBlocked)
         return status_.outcome = escape(start_time, start, fenced);
+    return commit_plan(outcome, start_time, fenced);
+}
+
+// The end of every tracking or re-locating plan: a validated plan is flown only when the
+// vehicle can still stop from its end; then it is stitched in at `start_time`.
+template <typename Caps>
+PlanOutcome Tracker<Caps>::commit_plan(PlanOutcome outcome, Timestamp start_time,
+                                       const map::OccupancyQuery& fenced) {
+    if (outcome == PlanOutcome::kCommitted && !stop_is_safe(candidate_, fenced))
+        outcome = PlanOutcome::kNoSafeStop;
     if (outcome == PlanOutcome::kCommitted) {
         committed_.commit(candidate_, start_time);
         braking_ = false;
@@ -344,10 +343,6 @@ PlanOutcome Tracker<Caps>::plan_relocation(Timestamp now) {
     return status_.outcome = outcome;
 }
 
-// The plan would start inside the inflated margin of an obstacle (tracking errors and the
-// margin's voxel rounding put the vehicle there): no planner starts from such a point, so move
-// to the nearest free point first, slowly, along a path that keeps the body itself off occupied
-// voxels. The planners take over from there in the next cycles.
 template <typename Caps>
 bool Tracker<Caps>::retreat_from_target(Timestamp start_time, const traj::KinematicState& start,
                                         const predict::TargetPrediction& prediction,
@@ -401,6 +396,10 @@ bool Tracker<Caps>::commit_short_move(Timestamp start_time, const traj::Kinemati
     return true;
 }
 
+// The plan would start inside the inflated margin of an obstacle (tracking errors and the
+// margin's voxel rounding put the vehicle there): no planner starts from such a point, so move
+// to the nearest free point first, slowly, along a path that keeps the body itself off occupied
+// voxels. The planners take over from there in the next cycles.
 template <typename Caps>
 PlanOutcome Tracker<Caps>::escape(Timestamp start_time, const traj::KinematicState& start,
                                   const map::OccupancyQuery& fenced) {
