@@ -43,7 +43,7 @@ void drain_until_ended(const CameraArray& cameras, PollFn&& poll) {
     poll();
 }
 
-TEST(CameraArray, DetectionInCameraTwoMapsToTheRightBodyPoint) {
+TEST(CameraArray, DetectionInCameraTwoMapsToTheRightBodyPointThreaded) {
     const double yaws[3] = {60 * kDeg, 0.0, -60 * kDeg};
     CameraArrayConfig config;
     config.detector.tag_size_m = 0.16;
@@ -101,7 +101,7 @@ TEST(CameraArray, DetectionInCameraTwoMapsToTheRightBodyPoint) {
     EXPECT_EQ(cameras.extrinsic(7).status(), Status::kNotFound);
 }
 
-TEST(CameraArray, FullQueueDropsAreCountedAndPollRespectsCapacity) {
+TEST(CameraArray, FullQueueDropsAreCountedAndPollRespectsCapacityThreaded) {
     CameraArrayConfig config;
     CameraArray cameras(config);
     test::TagScene scene;

@@ -29,7 +29,7 @@ TEST(SpscQueue, KeepsOrderAndCountsDropsWhenFull) {
     }
 }
 
-TEST(SpscQueue, TwoThreadsSeeEveryValueInOrder) {
+TEST(SpscQueue, TwoThreadsSeeEveryValueInOrderThreaded) {
     SpscQueue<std::uint64_t, 16> queue;
     constexpr std::uint64_t kCount = 20000;
     std::thread producer([&] {
@@ -51,7 +51,7 @@ TEST(SpscQueue, TwoThreadsSeeEveryValueInOrder) {
     EXPECT_FALSE(queue.pop(value));
 }
 
-TEST(SpscQueue, TwoThreadsWithDropsLoseOnlyWhatWasCounted) {
+TEST(SpscQueue, TwoThreadsWithDropsLoseOnlyWhatWasCountedThreaded) {
     SpscQueue<std::uint64_t, 8> queue;
     constexpr std::uint64_t kCount = 20000;
     std::atomic<bool> done{false};

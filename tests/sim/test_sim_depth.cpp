@@ -196,7 +196,7 @@ int largest_difference(SimDepthCamera& camera, const map::BodyPose& at,
 }
 
 // Random free poses in a seeded forest, level and tilted (roll and pitch up to 30 degrees),
-// with the target somewhere ahead; every pixel of the fast renderer within 1 mm of the exact
+// with the target in view ahead; every pixel of the fast renderer within 1 mm of the exact
 // per-ray one.
 void expect_fast_matches_exact(std::uint64_t seed, int level_poses, int tilted_poses) {
     const World world = World::generate(WorldConfig{}, seed);
@@ -211,8 +211,10 @@ void expect_fast_matches_exact(std::uint64_t seed, int level_poses, int tilted_p
         const double roll = i < level_poses ? 0.0 : rng.uniform(-tilt, tilt);
         if (!world.is_free(p)) continue;
         const map::BodyPose at = tilted_pose(p, yaw, pitch, roll);
+        // Inside the field of view (|lateral| < half the depth), so that most poses see it.
+        const double ahead = rng.uniform(0.5, 4.0);
         const Eigen::Vector3d target =
-            p + at.orientation * Eigen::Vector3d(rng.uniform(0.5, 4.0), rng.uniform(-2, 2), 0);
+            p + at.orientation * Eigen::Vector3d(ahead, rng.uniform(-0.5, 0.5) * ahead, 0);
         EXPECT_LE(largest_difference(camera, at, &target), 1)
             << "seed " << seed << " pose " << i << " at " << p.transpose() << " yaw " << yaw
             << " pitch " << pitch << " roll " << roll;
