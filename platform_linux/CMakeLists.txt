@@ -6,7 +6,7 @@ find_library(MBEDCRYPTO_LIBRARY mbedcrypto REQUIRED)
 
 file(GLOB platform_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp"
   "${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/link/*.cpp"
-  "${CMAKE_CURRENT_SOURCE_DIR}/hil/*.cpp")
+  "${CMAKE_CURRENT_SOURCE_DIR}/hil/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/log/*.cpp")
 add_library(kestrel_platform STATIC ${platform_sources})
 target_include_directories(kestrel_platform PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_include_directories(kestrel_platform PRIVATE "${MBEDTLS_INCLUDE_DIR}")
@@ -41,6 +41,11 @@ add_executable(kestrel_flight tools/kestrel_flight.cpp)
 target_link_libraries(kestrel_flight PRIVATE kestrel_platform)
 add_executable(kestrel_hil_host tools/kestrel_hil_host.cpp)
 target_link_libraries(kestrel_hil_host PRIVATE kestrel_platform)
+# Re-runs the tracker on a flight log's inputs (docs/flight_log.md).
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tools/kestrel_replay.cpp")
+  add_executable(kestrel_replay tools/kestrel_replay.cpp)
+  target_link_libraries(kestrel_replay PRIVATE kestrel_platform)
+endif()
 
 # The Table II tracking campaign (kestrel_bench track), also exercised by the sim tests; it
 # needs no benchmark library, so it is built in every configuration.

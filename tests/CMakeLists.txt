@@ -31,12 +31,21 @@ function(kestrel_test_area area)
     TEST_FILTER "*Slow*" PROPERTIES LABELS "${area};slow")
 endfunction()
 
-foreach(area base math qp predict sim map search corridor traj backend sched tracker link hil)
+foreach(area base math qp predict sim map search corridor traj backend sched tracker link hil wcet
+             fault fuzz replay)
   kestrel_test_area(${area})
 endforeach()
 
 target_link_libraries(kestrel_test_sim PRIVATE kestrel_track_suite)
 kestrel_test_area(camera kestrel_camera)
+
+# Areas with build pieces of their own (fixture runners, fuzz targets) keep them in a
+# CMakeLists.txt inside their folder.
+foreach(area wcet fuzz replay)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
+    add_subdirectory(${area})
+  endif()
+endforeach()
 
 # A short lockstep HIL mission: kestrel_hil_host (always the host build) against kestrel_flight
 # over a pseudo-terminal and a Unix socket; in cross builds the flight side runs under qemu.
