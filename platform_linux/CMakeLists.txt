@@ -26,7 +26,9 @@ add_library(kestrel_camera STATIC ${camera_sources})
 target_include_directories(kestrel_camera PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_include_directories(kestrel_camera SYSTEM PUBLIC "${APRILTAG_INCLUDE_DIR}")
 target_link_libraries(kestrel_camera PUBLIC kestrel_core kestrel_hal "${APRILTAG_LIBRARY}"
-                      Threads::Threads m)
+                      Threads::Threads m PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(kestrel_camera PRIVATE
+  KESTREL_BOARD_SENSORS="${KESTREL_BOARD_DIR}/sensors.json")
 target_compile_options(kestrel_camera PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)
 
 add_executable(kestrel_info tools/kestrel_info.cpp)
@@ -38,7 +40,7 @@ target_link_libraries(kestrel_sim PRIVATE kestrel_platform)
 
 # The flight executable, and the host side of hardware-in-the-loop (docs/hil.md).
 add_executable(kestrel_flight tools/kestrel_flight.cpp)
-target_link_libraries(kestrel_flight PRIVATE kestrel_platform)
+target_link_libraries(kestrel_flight PRIVATE kestrel_platform kestrel_camera)
 add_executable(kestrel_hil_host tools/kestrel_hil_host.cpp)
 target_link_libraries(kestrel_hil_host PRIVATE kestrel_platform)
 # Re-runs the tracker on a flight log's inputs (docs/flight_log.md).

@@ -61,6 +61,15 @@ endif()
 set_tests_properties(hil.mission PROPERTIES LABELS hil TIMEOUT 300
                      ENVIRONMENT "HIL_DURATION=4;HIL_MIN_TRACKING=0.6")
 
+# kestrel_flight refuses to start when a camera of its sensor rig is missing (exit 2, naming it).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME camera.flight_refuses_missing_camera
+           COMMAND bash -c [=[out=$("$0" --sensors "$1" --uart /dev/null 2>&1); rc=$?; echo "$out"
+                              [[ $rc == 2 && $out == *"camera 0: /dev/kestrel-no-such-camera"* ]]]=]
+                   $<TARGET_FILE:kestrel_flight> "${CMAKE_CURRENT_SOURCE_DIR}/data/sensors_missing_camera.json")
+  set_tests_properties(camera.flight_refuses_missing_camera PROPERTIES LABELS camera)
+endif()
+
 # MAVLink interoperability against node-mavlink (an independent implementation, pinned in
 # tests/interop/package-lock.json and installed by scripts/setup.sh). Host only: node runs here.
 add_executable(mavlink_interop_tool interop/mavlink_interop_tool.cpp)

@@ -14,6 +14,7 @@
 
 #include "board_config.hpp"
 #include "link/autopilot_driver.hpp"
+#include "platform_linux/camera/sensor_rig.hpp"
 #include "platform_linux/common/footprint.hpp"
 #include "platform_linux/common/params_file.hpp"
 #include "platform_linux/hil/hil_flight_io.hpp"
@@ -36,6 +37,8 @@ struct Args {
     std::string uart = board::kAutopilotUart;
     int baud = 921600;
     std::string hil_socket;
+    std::string sensors_path = camera::board_sensor_rig_path();
+    bool no_sensors = false;  // fly without cameras (bench tests of the link)
     bool no_rt = false;
     bool start = false;
     bool land_on_exit = false;
@@ -45,7 +48,8 @@ struct Args {
 
 void usage() {
     std::cerr << "usage: kestrel_flight [--params FILE] [--uart DEVICE] [--baud N]\n"
-                 "         [--hil-socket PATH] [--no-rt] [--start] [--duration S]\n"
+                 "         [--hil-socket PATH] [--sensors FILE | --no-sensors] [--no-rt]\n"
+                 "         [--start] [--duration S]\n"
                  "         [--land-on-exit] [--link-timeout S]\n";
 }
 
@@ -68,6 +72,10 @@ int parse(int argc, char** argv, Args& a) {
             a.baud = static_cast<int>(v);
         else if (arg == "--hil-socket" && has)
             a.hil_socket = argv[++i];
+        else if (arg == "--sensors" && has)
+            a.sensors_path = argv[++i];
+        else if (arg == "--no-sensors")
+            a.no_sensors = true;
         else if (arg == "--no-rt")
             a.no_rt = true;
         else if (arg == "--start")
@@ -102,12 +110,38 @@ class ConsoleLog final : public hal::Log {
     const hal::Clock& clock_;
 };
 
-// No cameras are wired outside the HIL yet (the V4L2 / AprilTag cameras come separately).
+// --no-sensors: the tracker sees no target and an unchanging map (link bench tests).
 class NoCameras final : public hal::TargetCameras {
   public:
     std::size_t poll(IVector<hal::TargetDetection>&) override { return 0; }
     Result<Eigen::Isometry3d> extrinsic(std::uint8_t) const override { return Status::kNotFound; }
 };
+
+// The board's sensor rig (docs/cameras.md): the target cameras' workers are started and the
+// depth camera opened before anything else, so a missing device stops the start-up (exit 2).
+struct Sensors {
+    std::unique_ptr<camera::CameraArray> cameras;
+    std::unique_ptr<camera::V4l2DepthCamera> depth;
+    std::string description = "none";
+};
+
+bool start_sensors(const std::string& path, Sensors& out, std::string& error) {
+    camera::SensorRig rig;
+    if (!camera::load_sensor_rig(path, rig, error)) return false;
+    out.cameras = std::make_unique<camera::CameraArray>(rig.array);
+    for (const camera::RigCamera& c : rig.cameras) {
+        if (!out.cameras->add_camera(c.setup, std::make_unique<camera::V4l2FrameSource>(c.capture)))
+            return error = path + ": " + out.cameras->error(), false;
+    }
+    if (!rig.cameras.empty() && !out.cameras->start())
+        return error = "target cameras: " + out.cameras->error(), false;
+    out.description = std::to_string(rig.cameras.size()) + " V4L2 camera(s) from " + path;
+    if (rig.has_depth) {
+        out.depth = std::make_unique<camera::V4l2DepthCamera>(rig.depth);
+        if (!out.depth->open()) return error = "depth camera: " + out.depth->error(), false;
+    }
+    return true;
+}
 
 void print_summary(const Args& a, const link::LinkConfig& lc, const Stack& stack,
                    const std::string& params, const platform::RealtimeReport& rt,
@@ -127,6 +161,24 @@ void print_summary(const Args& a, const link::LinkConfig& lc, const Stack& stack
     for (std::size_t i = 0; i < s.task_count(); ++i) {
         std::printf("  %-9s %4u Hz  budget %5u us  priority %u\n", s.spec(i).name,
                     s.spec(i).rate_hz, s.spec(i).budget_us, s.spec(i).priority);
+    }
+    std::fflush(stdout);
+}
+
+// Run-time accounting: what each task cost and whether the table kept its rates.
+void print_tasks(const sched::SchedulerBase& s) {
+    std::printf("scheduler: %llu ticks, %llu tick overruns\n",
+                static_cast<unsigned long long>(s.tick_stats().ticks),
+                static_cast<unsigned long long>(s.tick_stats().tick_overruns));
+    for (std::size_t i = 0; i < s.task_count(); ++i) {
+        const sched::TaskStats& t = s.stats(i);
+        std::printf(
+            "  %-9s runs %8llu  slips %6llu  overruns %6llu  lost periods %5llu  "
+            "mean %7.1f us  max %7lld us (budget %u)\n",
+            s.spec(i).name, static_cast<unsigned long long>(t.runs),
+            static_cast<unsigned long long>(t.slips), static_cast<unsigned long long>(t.overruns),
+            static_cast<unsigned long long>(t.skipped_periods), t.mean_us(),
+            static_cast<long long>(t.max_us), s.spec(i).budget_us);
     }
     std::fflush(stdout);
 }
@@ -176,6 +228,12 @@ int main(int argc, char** argv) {
         std::cerr << "kestrel_flight: bad parameter file: " << error << "\n";
         return 2;
     }
+    const bool use_hil = !a.hil_socket.empty();
+    Sensors sensors;
+    if (!use_hil && !a.no_sensors && !start_sensors(a.sensors_path, sensors, error)) {
+        std::cerr << "kestrel_flight: " << error << " (--no-sensors flies without them)\n";
+        return 2;
+    }
     const link::LinkConfig link_config = link::LinkConfig::from_params(params);
     const tracker::TrackerConfig tracker_config = tracker::TrackerConfig::from_params(params);
     if (link_config.validate() != Status::kOk || tracker_config.validate() != Status::kOk) {
@@ -193,7 +251,6 @@ int main(int argc, char** argv) {
     }
     hil::CountingUart uart(serial, serial.fd());
 
-    const bool use_hil = !a.hil_socket.empty();
     platform::PosixClock posix_clock;
     hil::SocketClock socket_clock;
     const hal::Clock& clock = use_hil ? static_cast<const hal::Clock&>(socket_clock) : posix_clock;
@@ -205,9 +262,12 @@ int main(int argc, char** argv) {
         return 2;
     }
     NoCameras no_cameras;
-    hal::TargetCameras& cameras =
-        use_hil ? static_cast<hal::TargetCameras&>(socket_cameras) : no_cameras;
-    hal::DepthCamera* depth = use_hil && socket_depth.configured() ? &socket_depth : nullptr;
+    hal::TargetCameras& cameras = use_hil ? static_cast<hal::TargetCameras&>(socket_cameras)
+                                  : sensors.cameras
+                                      ? static_cast<hal::TargetCameras&>(*sensors.cameras)
+                                      : no_cameras;
+    hal::DepthCamera* depth = sensors.depth.get();
+    if (use_hil) depth = socket_depth.configured() ? &socket_depth : nullptr;
 
     link::AutopilotDriver driver(uart, clock, link_config);
     ConsoleLog log(clock);
@@ -224,9 +284,11 @@ int main(int argc, char** argv) {
     for (const std::string& w : rt.warnings) std::cerr << "warning: " << w << "\n";
     const std::string camera_text =
         use_hil ? std::to_string(socket_cameras.cameras()) + " over the HIL socket"
-                : "none (real cameras are not wired into kestrel_flight yet)";
+                : sensors.description;
     print_summary(a, link_config, *stack, a.params_path, rt, camera_text.c_str(),
-                  depth != nullptr ? "HIL socket" : "none (the map stays empty)");
+                  use_hil && depth != nullptr ? "HIL socket"
+                  : depth != nullptr          ? "V4L2 Z16"
+                                              : "none (the map stays empty)");
 
     enum class Phase { kConnecting, kRunning, kStopping } phase = Phase::kConnecting;
     const Duration period = stack->scheduler().tick_period();
@@ -309,6 +371,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(stack->tracker().counters().plans_committed),
                 static_cast<unsigned long long>(stack->tracker().counters().detections_used),
                 static_cast<unsigned long long>(stack->tracker().counters().depth_frames));
+    print_tasks(stack->scheduler());
     std::printf("driver: %llu setpoints, %llu commands (%llu failed), %llu timesync samples\n",
                 static_cast<unsigned long long>(c.setpoints_sent),
                 static_cast<unsigned long long>(c.commands_sent),
