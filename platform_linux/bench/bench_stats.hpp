@@ -4,12 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "platform_linux/common/percentile.hpp"
 #include "suites.hpp"
 
 namespace kestrel::bench {
 
-// Nearest-rank percentile (q in [0, 1]) of `values`; 0 for an empty set.
-double percentile(std::vector<double> values, double q);
+using platform::percentile;
 
 // For suites whose only flag is --quick: sets `quick`, or prints the usage and returns false.
 bool parse_quick_flag(const SuiteArgs& args, const char* suite, bool& quick);

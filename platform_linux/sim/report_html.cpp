@@ -7,9 +7,18 @@
 #include <string_view>
 #include <vector>
 
+#include "platform_linux/common/percentile.hpp"
+#include "platform_linux/sim/svg_plot.hpp"
+
 namespace kestrel::sim {
 
 namespace {
+
+using svg::Axes;
+using svg::esc;
+using svg::num;
+using svg::open_svg;
+using svg::write_axes;
 
 // Colours by state integer (tuned to tracker::TrackerState's order: idle grey, takeoff cyan,
 // waiting olive, tracking green, relocating orange, hold purple, emergency red, land brown,
@@ -18,40 +27,6 @@ constexpr const char* kStateColours[] = {"#7f7f7f", "#17becf", "#bcbd22", "#2ca0
                                          "#9467bd", "#d62728", "#8c564b", "#e377c2", "#393b79"};
 constexpr const char* kTargetColour = "#1f77b4";
 constexpr int kHistogramBins = 25;
-
-std::string esc(std::string_view s) {
-    std::string r;
-    r.reserve(s.size());
-    for (const char c : s) {
-        switch (c) {
-            case '&':
-                r += "&amp;";
-                break;
-            case '<':
-                r += "&lt;";
-                break;
-            case '>':
-                r += "&gt;";
-                break;
-            case '"':
-                r += "&quot;";
-                break;
-            case '\'':
-                r += "&#39;";
-                break;
-            default:
-                r += c;
-        }
-    }
-    return r;
-}
-
-// Fixed-point text, independent of the stream's locale.
-std::string num(double v, int decimals = 1) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
-}
 
 const char* state_colour(int state) {
     constexpr int n = static_cast<int>(sizeof kStateColours / sizeof kStateColours[0]);
@@ -66,80 +41,6 @@ std::string state_name(const MissionTrace& trace, int state) {
 }
 
 bool finite_xy(const Eigen::Vector3d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
-
-// Nearest-rank percentile (q in [0, 1]) of sorted values; 0 when empty.
-double percentile_sorted(const std::vector<double>& sorted, double q) {
-    if (sorted.empty()) return 0.0;
-    const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
-    return sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)];
-}
-
-// About `target` round ticks covering [lo, hi], at least `min_step` apart.
-std::vector<double> nice_ticks(double lo, double hi, int target, double min_step = 0.0) {
-    if (!(hi > lo)) return {lo};
-    const double raw = (hi - lo) / target;
-    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-    const double f = raw / mag;
-    const double step = std::max(min_step, (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * mag);
-    std::vector<double> ticks;
-    for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step && ticks.size() < 40;
-         v += step) {
-        ticks.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);
-    }
-    return ticks;
-}
-
-int tick_decimals(const std::vector<double>& ticks) {
-    if (ticks.size() < 2) return 1;
-    return std::clamp(static_cast<int>(-std::floor(std::log10(ticks[1] - ticks[0]) + 1e-9)), 0, 6);
-}
-
-// A data rectangle [x0, x1] x [y0, y1] drawn in the pixel box at (left, top), y pointing up.
-struct Axes {
-    double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
-    double left = 50, top = 10, width = 600, height = 200;
-    double px(double x) const { return left + (x - x0) / (x1 - x0) * width; }
-    double py(double y) const { return top + height - (y - y0) / (y1 - y0) * height; }
-    std::string pt(double x, double y) const { return num(px(x)) + "," + num(py(y)) + " "; }
-};
-
-void open_svg(std::ostream& out, double w, double h, const std::string& label) {
-    out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << num(w, 0) << ' '
-        << num(h, 0) << "\" width=\"" << num(w, 0) << "\" role=\"img\" aria-label=\"" << esc(label)
-        << "\">\n";
-}
-
-// Grid, tick labels and axis titles around `a`.
-void write_axes(std::ostream& out, const Axes& a, const std::string& x_title,
-                const std::string& y_title, double y_min_step = 0.0) {
-    const std::vector<double> xt = nice_ticks(a.x0, a.x1, 8);
-    const std::vector<double> yt = nice_ticks(a.y0, a.y1, 5, y_min_step);
-    const int xd = tick_decimals(xt), yd = tick_decimals(yt);
-    out << "<g class=\"grid\">";
-    for (double x : xt) {
-        out << "<line x1=\"" << num(a.px(x)) << "\" y1=\"" << num(a.top) << "\" x2=\""
-            << num(a.px(x)) << "\" y2=\"" << num(a.top + a.height) << "\"/>";
-    }
-    for (double y : yt) {
-        out << "<line x1=\"" << num(a.left) << "\" y1=\"" << num(a.py(y)) << "\" x2=\""
-            << num(a.left + a.width) << "\" y2=\"" << num(a.py(y)) << "\"/>";
-    }
-    out << "</g>\n<g class=\"ticks\">";
-    for (double x : xt) {
-        out << "<text x=\"" << num(a.px(x)) << "\" y=\"" << num(a.top + a.height + 14)
-            << "\" text-anchor=\"middle\">" << num(x, xd) << "</text>";
-    }
-    for (double y : yt) {
-        out << "<text x=\"" << num(a.left - 5) << "\" y=\"" << num(a.py(y) + 4)
-            << "\" text-anchor=\"end\">" << num(y, yd) << "</text>";
-    }
-    out << "</g>\n<text class=\"title\" x=\"" << num(a.left + a.width / 2) << "\" y=\""
-        << num(a.top + a.height + 32) << "\" text-anchor=\"middle\">" << esc(x_title)
-        << "</text>\n<text class=\"title\" transform=\"translate(" << num(a.left - 38) << ','
-        << num(a.top + a.height / 2) << ") rotate(-90)\" text-anchor=\"middle\">" << esc(y_title)
-        << "</text>\n<rect class=\"frame\" x=\"" << num(a.left) << "\" y=\"" << num(a.top)
-        << "\" width=\"" << num(a.width) << "\" height=\"" << num(a.height) << "\"/>\n";
-}
 
 // Evenly strided indices into `valid` (both ends kept) plus every `keep` index, at most
 // max_points in all; `keep` is dropped when it alone would take more than half the budget.
@@ -379,7 +280,8 @@ void write_histogram(std::ostream& out, const char* stage, std::vector<double> m
     ms.erase(std::remove_if(ms.begin(), ms.end(), [](double v) { return !std::isfinite(v); }),
              ms.end());
     std::sort(ms.begin(), ms.end());
-    const double median = percentile_sorted(ms, 0.5), p99 = percentile_sorted(ms, 0.99);
+    const double median = platform::percentile_sorted(ms, 0.5);
+    const double p99 = platform::percentile_sorted(ms, 0.99);
     const double max = ms.empty() ? 0.0 : ms.back();
     out << "<figure><figcaption><b>" << stage << "</b> — median " << num(median, 3) << " ms, p99 "
         << num(p99, 3) << " ms, max " << num(max, 3) << " ms, " << ms.size()
