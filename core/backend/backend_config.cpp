@@ -24,6 +24,8 @@ BackendConfig BackendConfig::from_params(const Params& params) {
     c.gradient_tolerance = params.backend_gradient_tolerance;
     c.decrease_tolerance = params.backend_decrease_tolerance;
     c.split_rounds = params.backend_split_rounds;
+    c.recovery_attempts = params.backend_recovery_attempts;
+    c.recovery_penalty_gain = params.backend_recovery_penalty_gain;
     c.sample_step_s = params.backend_sample_step_s;
     c.max_samples = params.backend_max_samples;
     c.speed_tolerance = params.backend_speed_tolerance;
@@ -45,6 +47,7 @@ Status BackendConfig::validate() const {
                     max_iterations >= 1 && max_evaluations >= 1 && line_search_trials >= 1 &&
                     positive(max_step) && non_negative(gradient_tolerance) &&
                     non_negative(decrease_tolerance) && split_rounds >= 0 &&
+                    recovery_attempts >= 0 && positive(recovery_penalty_gain) &&
                     positive(sample_step_s) && sample_step_s <= 0.01 && max_samples >= 2 &&
                     non_negative(speed_tolerance) && non_negative(accel_tolerance) &&
                     non_negative(corridor_tolerance_m) && non_negative(boundary_tolerance);

@@ -26,6 +26,8 @@ struct BackendConfig {
     double gradient_tolerance = 1.0e-5;
     double decrease_tolerance = 1.0e-6;
     int split_rounds = 3;
+    int recovery_attempts = 1;
+    double recovery_penalty_gain = 10.0;
     double sample_step_s = 0.01;
     int max_samples = 20000;
     double speed_tolerance = 1.0e-3;

@@ -48,7 +48,9 @@ struct BackendResult {
     int iterations = 0;
     int evaluations = 0;
     int optimizer_runs = 0;
-    int split_rounds = 0;  // rounds that split at least one piece and re-optimized
+    int split_rounds = 0;       // rounds that split at least one piece and re-optimized
+    int recovery_attempts = 0;  // fresh attempts with stiffer penalties after a limit failure
+    int trimmed_cubes = 0;      // corridor cubes the start / end had already passed
     int pieces = 0;
     int samples_checked = 0;  // validation samples
     // The optimized candidate (also reported when it failed validation).

@@ -51,6 +51,19 @@ void durations_from_speed_profile(const BackendConfig& config, const traj::Kinem
 
 }  // namespace
 
+std::size_t trim_corridor(const IVector<Eigen::AlignedBox3d>& corridor,
+                          const traj::KinematicState& start, const traj::KinematicState& end,
+                          IVector<Eigen::AlignedBox3d>& out) {
+    out.clear();
+    if (corridor.empty()) return 0;
+    std::size_t first = 0;
+    std::size_t last = corridor.size() - 1;
+    while (first < last && corridor[first + 1].contains(start.p)) ++first;
+    while (last > first && corridor[last - 1].contains(end.p)) --last;
+    for (std::size_t i = first; i <= last; ++i) (void)out.push_back(corridor[i]);
+    return corridor.size() - out.size();
+}
+
 BadInput check_inputs(const BackendConfig& config, const IVector<Eigen::AlignedBox3d>& corridor,
                       const traj::KinematicState& start, const traj::KinematicState& end,
                       std::size_t max_pieces) {

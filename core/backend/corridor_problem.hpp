@@ -30,6 +30,15 @@ BadInput check_inputs(const BackendConfig& config, const IVector<Eigen::AlignedB
                       const traj::KinematicState& start, const traj::KinematicState& end,
                       std::size_t max_pieces);
 
+// Copies into `out` the cubes the trajectory needs: leading cubes are dropped while the next
+// cube already holds the start (and trailing ones while the previous holds the end). A piece kept
+// inside a cube the vehicle is already past only forces needless braking: the front end's cubes
+// overlap by up to a cube's half-side. The corridor must have passed check_inputs and `out` hold
+// its size; returns the number of cubes dropped.
+std::size_t trim_corridor(const IVector<Eigen::AlignedBox3d>& corridor,
+                          const traj::KinematicState& start, const traj::KinematicState& end,
+                          IVector<Eigen::AlignedBox3d>& out);
+
 // Fills `layout` with one piece per cube (the corridor must have passed check_inputs):
 // waypoints from the overlap centres pulled towards a taut string, durations from a speed going
 // from |v_start| to |v_end|, at least initial_speed_fraction * v_max.

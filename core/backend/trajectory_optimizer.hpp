@@ -5,8 +5,14 @@
 //      between the boundary states), each at its best duration scale, the cheaper kept
 //      (the start decides the answer under a fixed budget);
 //   2. L-BFGS on J_S + J_F + J_D (spatial_temporal_cost.hpp), a fixed budget per round;
-//   3. validate (trajectory_validator.hpp); if rejected, split pieces that leave their cube or
-//      break v_max / a_max and re-optimize from the current answer, at most split_rounds times.
+//   3. validate (trajectory_validator.hpp) against the caller's whole corridor; if rejected,
+//      split pieces that leave their cube or break v_max / a_max and re-optimize from the
+//      current answer, at most split_rounds times (once for a v_max / a_max failure when a
+//      recovery attempt is left: splitting was measured to rarely mend those);
+//   4. still rejected: up to recovery_attempts fresh runs of 1-3 on the corridor without the
+//      cubes the start (end) has already passed into the next (previous) one of (a piece held
+//      in such a cube only forces needless braking) and with the speed and acceleration
+//      penalties multiplied by recovery_penalty_gain per attempt.
 //   Only a validated trajectory is written to `out`.
 //
 // The end state is the caller's: for tracking, the front-end path's end position and velocity
@@ -53,12 +59,19 @@ class TrajectoryOptimizer {
     TrajectoryOptimizer(const TrajectoryOptimizer&) = delete;
     TrajectoryOptimizer& operator=(const TrajectoryOptimizer&) = delete;
 
+    // The last optimized candidate, validated or not (for diagnostics and tests; flown only
+    // through `out`, which optimize fills only when it returns kValidated).
+    traj::TrajectoryView candidate() const {
+        return traj::TrajectoryView(pieces_.data(), candidate_pieces_);
+    }
+
     // `out` is cleared, and filled only when the result is kValidated.
     BackendResult optimize(const BackendConfig& config, const map::OccupancyQuery& map,
                            const IVector<Eigen::AlignedBox3d>& corridor,
                            const traj::KinematicState& start, const traj::KinematicState& end,
                            Trajectory& out) {
         out.clear();
+        candidate_pieces_ = 0;
         BackendResult result;
         result.bad_input = check_inputs(config, corridor, start, end, MaxPieces);
         if (result.bad_input != BadInput::kNone) {
@@ -67,59 +80,27 @@ class TrajectoryOptimizer {
         }
         PieceLayout layout{boxes_.data(), waypoints_.data(), durations_.data(), flags_.data(),
                            MaxPieces};
-
-        CostWeights weights;
-        weights.time = config.time_weight;
-        weights.barrier = config.barrier_weight;
-        weights.penalty.speed = config.speed_penalty_weight;
-        weights.penalty.accel = config.accel_penalty_weight;
-        weights.penalty.corridor = config.corridor_penalty_weight;
-        weights.penalty.speed_limit = config.penalty_limit_scale * config.max_speed;
-        weights.penalty.accel_limit = config.penalty_limit_scale * config.max_accel;
-        weights.penalty.corridor_margin = config.corridor_margin_m;
-        weights.penalty.samples_per_piece = config.samples_per_piece;
-        SpatialTemporalCost cost(solver_,
-                                 CostBuffers{eval_waypoints_.data(), eval_durations_.data(),
-                                             grad_waypoints_.data(), grad_durations_.data()},
-                                 weights);
-        const optim::LbfgsConfig lbfgs_config = config.lbfgs();
-        auto objective = [&cost](const Vector& x, Vector& gradient) {
-            gradient.resize(x.size());
-            return cost.evaluate(x.data(), gradient.data());
-        };
-
-        choose_initial_guess(config, corridor, start, end, cost, layout, result.evaluations);
         ValidationReport report;
-        for (int round = 0;; ++round) {
-            cost.set_problem(start, end, boxes_.data(), layout.pieces);
-            x_.resize(static_cast<Eigen::Index>(cost.dimension()));
-            cost.pack(waypoints_.data(), durations_.data(), x_.data());
-            const optim::LbfgsResult run =
-                optim::lbfgs_minimize<MaxDim, History>(objective, x_, lbfgs_config, lbfgs_);
-            ++result.optimizer_runs;
-            result.iterations += run.iterations;
-            result.evaluations += run.evaluations;
-            if (run.status == optim::LbfgsStatus::kBudgetExhausted) result.budget_exhausted = true;
-            if (run.status == optim::LbfgsStatus::kNotFiniteStart ||
-                run.status == optim::LbfgsStatus::kInvalidArgument) {
+        for (int attempt = 0;; ++attempt) {
+            // Recovery attempts drop the cubes the start / end have already passed and stiffen
+            // the limit penalties; the first attempt is left as it was measured to work best.
+            const double gain = std::pow(config.recovery_penalty_gain, attempt);
+            if (attempt == 1) {
+                result.trimmed_cubes =
+                    static_cast<int>(trim_corridor(corridor, start, end, trimmed_));
+            }
+            const IVector<Eigen::AlignedBox3d>& cubes = attempt == 0 ? corridor : trimmed_;
+            const bool recovery_left = attempt < config.recovery_attempts;
+            if (!run_attempt(config, gain, map, cubes, corridor, start, end, recovery_left, layout,
+                             result, report)) {
                 result.status = BackendStatus::kSolveFailed;
                 return result;
             }
-            result.cost = run.cost;
-            cost.unpack(x_.data(), waypoints_.data(), durations_.data());
-            if (!build_pieces(start, end, layout.pieces)) {
-                result.status = BackendStatus::kSolveFailed;
-                return result;
+            if (report.ok() || attempt >= config.recovery_attempts ||
+                !is_recoverable(report.failure)) {
+                break;
             }
-            const traj::TrajectoryView view(pieces_.data(), layout.pieces);
-            report = validate_trajectory(view, corridor, map, start, end, config);
-            result.samples_checked += report.samples;
-            // Split only what validation rejects: a piece may leave its own cube inside the
-            // corridor union, and re-optimizing a valid answer was measured to spoil some.
-            if (report.ok() || round >= config.split_rounds) break;
-            if (mark_pieces_to_split(view, config, layout, result.samples_checked) == 0) break;
-            if (split_marked_pieces(view, layout) == 0) break;  // out of capacity
-            ++result.split_rounds;
+            ++result.recovery_attempts;
         }
 
         const traj::TrajectoryView view(pieces_.data(), layout.pieces);
@@ -144,6 +125,80 @@ class TrajectoryOptimizer {
     }
 
   private:
+    static bool is_limit_failure(ValidationFailure failure) {
+        return failure == ValidationFailure::kVelocity ||
+               failure == ValidationFailure::kAcceleration;
+    }
+    // Failures another attempt may fix (not the sample budget, which depends on the duration
+    // the time weight chooses).
+    static bool is_recoverable(ValidationFailure failure) {
+        return is_limit_failure(failure) || failure == ValidationFailure::kCorridor ||
+               failure == ValidationFailure::kCollision;
+    }
+
+    // One attempt from a fresh initial guess with a piece per cube of `cubes`: L-BFGS, validate
+    // against the caller's whole `corridor`, split and re-optimize for at most split_rounds
+    // rounds. The speed and acceleration penalties are scaled by `penalty_gain`. False when the
+    // solve breaks down numerically.
+    bool run_attempt(const BackendConfig& config, double penalty_gain,
+                     const map::OccupancyQuery& map, const IVector<Eigen::AlignedBox3d>& cubes,
+                     const IVector<Eigen::AlignedBox3d>& corridor,
+                     const traj::KinematicState& start, const traj::KinematicState& end,
+                     bool recovery_left, PieceLayout& layout, BackendResult& result,
+                     ValidationReport& report) {
+        CostWeights weights;
+        weights.time = config.time_weight;
+        weights.barrier = config.barrier_weight;
+        weights.penalty.speed = penalty_gain * config.speed_penalty_weight;
+        weights.penalty.accel = penalty_gain * config.accel_penalty_weight;
+        weights.penalty.corridor = config.corridor_penalty_weight;
+        weights.penalty.speed_limit = config.penalty_limit_scale * config.max_speed;
+        weights.penalty.accel_limit = config.penalty_limit_scale * config.max_accel;
+        weights.penalty.corridor_margin = config.corridor_margin_m;
+        weights.penalty.samples_per_piece = config.samples_per_piece;
+        SpatialTemporalCost cost(solver_,
+                                 CostBuffers{eval_waypoints_.data(), eval_durations_.data(),
+                                             grad_waypoints_.data(), grad_durations_.data()},
+                                 weights);
+        const optim::LbfgsConfig lbfgs_config = config.lbfgs();
+        auto objective = [&cost](const Vector& x, Vector& gradient) {
+            gradient.resize(x.size());
+            return cost.evaluate(x.data(), gradient.data());
+        };
+
+        choose_initial_guess(config, cubes, start, end, cost, layout, result.evaluations);
+        for (int round = 0;; ++round) {
+            cost.set_problem(start, end, boxes_.data(), layout.pieces);
+            x_.resize(static_cast<Eigen::Index>(cost.dimension()));
+            cost.pack(waypoints_.data(), durations_.data(), x_.data());
+            const optim::LbfgsResult run =
+                optim::lbfgs_minimize<MaxDim, History>(objective, x_, lbfgs_config, lbfgs_);
+            ++result.optimizer_runs;
+            result.iterations += run.iterations;
+            result.evaluations += run.evaluations;
+            if (run.status == optim::LbfgsStatus::kBudgetExhausted) result.budget_exhausted = true;
+            if (run.status == optim::LbfgsStatus::kNotFiniteStart ||
+                run.status == optim::LbfgsStatus::kInvalidArgument) {
+                return false;
+            }
+            result.cost = run.cost;
+            cost.unpack(x_.data(), waypoints_.data(), durations_.data());
+            if (!build_pieces(start, end, layout.pieces)) return false;
+            const traj::TrajectoryView view(pieces_.data(), layout.pieces);
+            report = validate_trajectory(view, corridor, map, start, end, config);
+            result.samples_checked += report.samples;
+            // Split only what validation rejects: a piece may leave its own cube inside the
+            // corridor union, and re-optimizing a valid answer was measured to spoil some.
+            if (report.ok() || round >= config.split_rounds) break;
+            // Splitting rarely mends a limit failure; a recovery attempt usually does.
+            if (recovery_left && round >= 1 && is_limit_failure(report.failure)) break;
+            if (mark_pieces_to_split(view, config, layout, result.samples_checked) == 0) break;
+            if (split_marked_pieces(view, layout) == 0) break;  // out of capacity
+            ++result.split_rounds;
+        }
+        return true;
+    }
+
     // Under a fixed budget the start decides the answer: of the initial durations times
     // 2^(k/2), k = -4..4, keep those of least cost (one evaluation each).
     // Two initial guesses (taut string, Hermite curve), each at its best duration scale; the
@@ -207,6 +262,7 @@ class TrajectoryOptimizer {
                       std::size_t pieces) {
         if (!solver_.solve(start, end, waypoints_.data(), durations_.data(), pieces)) return false;
         for (std::size_t i = 0; i < pieces; ++i) pieces_[i] = solver_.piece(i);
+        candidate_pieces_ = pieces;
         return true;
     }
 
@@ -214,6 +270,7 @@ class TrajectoryOptimizer {
     MinimumJerk solver_;
     Lbfgs lbfgs_;
     Vector x_;
+    StaticVector<Eigen::AlignedBox3d, MaxPieces> trimmed_;
     std::array<Eigen::AlignedBox3d, MaxPieces> boxes_{};
     std::array<Eigen::Vector3d, MaxPieces> waypoints_{};
     std::array<double, MaxPieces> durations_{};
@@ -227,6 +284,7 @@ class TrajectoryOptimizer {
     std::array<Eigen::Vector3d, MaxPieces> grad_waypoints_{};
     std::array<double, MaxPieces> grad_durations_{};
     std::array<traj::PolynomialPiece, MaxPieces> pieces_{};
+    std::size_t candidate_pieces_ = 0;
 };
 
 }  // namespace kestrel::backend

@@ -28,6 +28,10 @@
     X(double, backend_decrease_tolerance, 1.0e-6, 0.0, 1.0,                                        \
       "L-BFGS relative decrease stop over 3 iterations (0: off)")                                  \
     X(int, backend_split_rounds, 3, 0, 16, "split-and-reoptimize rounds after the first run")      \
+    X(int, backend_recovery_attempts, 1, 0, 8,                                                     \
+      "fresh attempts with stiffer speed/accel penalties after a v_max / a_max failure")           \
+    X(double, backend_recovery_penalty_gain, 10.0, 1.0, 1.0e4,                                     \
+      "speed and accel penalty weights are multiplied by this per recovery attempt")               \
     X(double, backend_sample_step_s, 0.01, 1.0e-4, 0.01, "validation and split sample step")       \
     X(int, backend_max_samples, 20000, 10, 10000000, "validation sample budget")                   \
     X(double, backend_speed_tolerance, 1.0e-3, 0.0, 1.0, "validation: |v| <= v_max + this")        \

@@ -119,7 +119,8 @@ nlohmann::json evaluate_backend_scenario(const BackendScenario& scenario,
 
     std::vector<double> times_ms, iterations, evaluations, splits, pieces, gaps, cubes, peak_speed,
         mean_speed;
-    int validated = 0, validated_10x = 0, exhausted = 0, bad_input = 0;
+    int validated = 0, validated_10x = 0, exhausted = 0, bad_input = 0, recovered = 0,
+        recovery_tried = 0;
     std::map<std::string, int> failures;
     for (const BackendCase& k : scenario.cases) {
         Corridor corridor;
@@ -142,6 +143,10 @@ nlohmann::json evaluate_backend_scenario(const BackendScenario& scenario,
         splits.push_back(r.split_rounds);
         pieces.push_back(r.pieces);
         if (r.budget_exhausted) ++exhausted;
+        if (r.recovery_attempts > 0) {
+            ++recovery_tried;
+            if (r.ok()) ++recovered;
+        }
         if (r.status == backend::BackendStatus::kValidated) {
             peak_speed.push_back(r.max_speed);
             mean_speed.push_back(r.duration_s > 0.0 ? (k.end.p - k.start.p).norm() / r.duration_s
@@ -177,6 +182,7 @@ nlohmann::json evaluate_backend_scenario(const BackendScenario& scenario,
         {"iterations_max",
          iterations.empty() ? 0.0 : *std::max_element(iterations.begin(), iterations.end())},
         {"evaluations_median", quantile(evaluations, 0.5)},
+        {"evaluations_p99", quantile(evaluations, 0.99)},
         {"evaluations_max",
          evaluations.empty() ? 0.0 : *std::max_element(evaluations.begin(), evaluations.end())},
         {"split_rounds_mean", mean(splits)},
@@ -186,6 +192,8 @@ nlohmann::json evaluate_backend_scenario(const BackendScenario& scenario,
         {"validated_rate", n > 0 ? validated / n : 0.0},
         {"validated_rate_10x_budget", n > 0 ? validated_10x / n : 0.0},
         {"budget_exhausted_rate", n > 0 ? exhausted / n : 0.0},
+        {"recovery_tried_rate", n > 0 ? recovery_tried / n : 0.0},
+        {"recovered_rate", n > 0 ? recovered / n : 0.0},
         {"bad_input", bad_input},
         {"cost_gap_vs_10x_median", quantile(gaps, 0.5)},
         {"cost_gap_vs_10x_p90", quantile(gaps, 0.9)},
@@ -228,7 +236,9 @@ int run_backend_suite(const SuiteArgs& args, nlohmann::json& rows) {
          << cases << " cases per scenario, median of " << repetitions
          << " timed runs per case; v_max " << config.max_speed << " m/s, a_max " << config.max_accel
          << " m/s^2, budget " << config.max_iterations << " iterations / " << config.max_evaluations
-         << " evaluations per round, " << config.split_rounds << " split rounds\n";
+         << " evaluations per round, " << config.split_rounds << " split rounds, "
+         << config.recovery_attempts << " recovery attempts (penalty gain "
+         << config.recovery_penalty_gain << ")\n";
     text << std::left << std::setw(22) << "scenario" << std::right << std::setw(9) << "ms med"
          << std::setw(9) << "ms p99" << std::setw(9) << "ms max" << std::setw(9) << "it med"
          << std::setw(8) << "it max" << std::setw(9) << "ev max" << std::setw(8) << "splits"
@@ -268,7 +278,11 @@ int run_backend_suite(const SuiteArgs& args, nlohmann::json& rows) {
              << row["cost_gap_vs_10x_p90"].get<double>() << "\n";
         text << "  peak speed mean " << std::setprecision(2) << row["peak_speed_mean"].get<double>()
              << " m/s, start-to-end displacement / duration "
-             << row["displacement_per_second_mean"].get<double>() << " m/s\n";
+             << row["displacement_per_second_mean"].get<double>() << " m/s; evaluations median "
+             << std::setprecision(0) << row["evaluations_median"].get<double>() << " p99 "
+             << row["evaluations_p99"].get<double>() << "; recovery tried / validated "
+             << std::setprecision(3) << row["recovery_tried_rate"].get<double>() << " / "
+             << row["recovered_rate"].get<double>() << "\n";
         if (!row["failures"].empty()) text << "  failures: " << row["failures"].dump() << "\n";
         rows.push_back(row);
     }
