@@ -1,0 +1,123 @@
+// Work bounds as tests: every worst-case fixture must stay within its budgets and must really
+// be the worst case it claims (the budget it is built to exhaust is exhausted). Exact and
+// machine-independent: the counters are work, not time.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "wcet_fixture.hpp"
+
+namespace kestrel::wcet {
+namespace {
+
+FixtureReport run_fixture(const std::string& name) {
+    std::unique_ptr<Fixture> fixture = make_fixture(name);
+    EXPECT_NE(fixture, nullptr) << name;
+    if (!fixture) return {};
+    std::string error;
+    EXPECT_TRUE(fixture->setup(error)) << error;
+    fixture->run();
+    return fixture->report();
+}
+
+void expect_within_budgets(const FixtureReport& r) {
+    ASSERT_FALSE(r.counters.empty());
+    for (const WorkCounter& c : r.counters) {
+        EXPECT_GE(c.value, 0) << r.stage << " " << c.name;
+        if (c.budget >= 0) {
+            EXPECT_LE(c.value, c.budget) << r.stage << " " << c.name;
+        }
+    }
+}
+
+TEST(WcetFixtures, EveryFixtureIsRegisteredAndBuilds) {
+    const std::vector<std::string> names = fixture_names();
+    EXPECT_GE(names.size(), 5u);
+    EXPECT_EQ(make_fixture("no_such_fixture"), nullptr);
+    for (const std::string& name : names) {
+        const FixtureReport r = run_fixture(name);
+        EXPECT_FALSE(r.stage.empty()) << name;
+        expect_within_budgets(r);
+    }
+}
+
+// The fit is at least degraded-or-optimal (never failed), every bound-driven axis iterates,
+// and no axis passes the cap. The cap itself is not reachable by this QP (see
+// docs/timing_budget.md): assert the fixture stays the hardest we know, not that it hits 60.
+TEST(WcetFixtures, PredictQpStaysWithinItsIterationCap) {
+    const FixtureReport r = run_fixture("predict");
+    expect_within_budgets(r);
+    EXPECT_NE(r.status, "failed");
+    const WorkCounter worst = r.counter("qp_iterations_max_axis");
+    EXPECT_GE(worst.value, 5) << "the adversarial window must activate bounds on every axis";
+    EXPECT_LE(worst.value, worst.budget);
+    EXPECT_EQ(r.counter("window").value, 30);
+}
+
+TEST(WcetFixtures, MapFullFrameAtMaxRange) {
+    const FixtureReport r = run_fixture("map");
+    expect_within_budgets(r);
+    const WorkCounter readings = r.counter("readings");
+    EXPECT_EQ(readings.value, readings.budget) << "every pixel on the skip grid is read";
+    EXPECT_EQ(r.counter("readings_hit").value, readings.value) << "every reading is a hit";
+    const WorkCounter rays = r.counter("rays_cast");
+    EXPECT_LE(rays.value, rays.budget);
+    // Merging must save little: at least a third of the readings become their own ray.
+    EXPECT_GE(3 * rays.value, readings.value);
+    const WorkCounter over = r.counter("rays_over_budget");
+    if (rays.value < rays.budget) {
+        EXPECT_EQ(over.value, 0);
+    } else {
+        EXPECT_EQ(r.status, "budget_exhausted");
+    }
+    // Long rays: on average more than half the longest DDA.
+    EXPECT_GE(2 * r.counter("ray_steps").value,
+              rays.value * r.counter("ray_steps_per_ray_max").value);
+    const WorkCounter touched = r.counter("voxels_touched");
+    EXPECT_LE(touched.value, touched.budget);
+}
+
+TEST(WcetFixtures, SearchDeadEndExhaustsTheExpansionBudget) {
+    const FixtureReport r = run_fixture("search_budget");
+    expect_within_budgets(r);
+    EXPECT_EQ(r.status, "budget_exhausted");
+    const WorkCounter expansions = r.counter("expansions");
+    EXPECT_EQ(expansions.value, expansions.budget);
+    EXPECT_EQ(expansions.budget, r.counter("flight_max_expansions").value);
+    const WorkCounter nodes = r.counter("nodes_used");
+    EXPECT_LE(nodes.value, nodes.budget);
+}
+
+TEST(WcetFixtures, BackendFillsThePiecesAndRunsOutOfIterations) {
+    const FixtureReport r = run_fixture("backend");
+    expect_within_budgets(r);
+    const WorkCounter pieces = r.counter("pieces");
+    EXPECT_EQ(pieces.value, pieces.budget) << "splitting fills the piece capacity";
+    EXPECT_EQ(r.counter("budget_exhausted").value, 1) << "some L-BFGS run hit its budget";
+    EXPECT_GE(r.counter("split_rounds").value, 3);
+    EXPECT_NE(r.status, "validated") << "the fixture is built so validation keeps failing";
+}
+
+TEST(WcetFixtures, SchedulerWorstTickHasEveryTaskDue) {
+    const FixtureReport r = run_fixture("scheduler");
+    expect_within_budgets(r);
+    const WorkCounter due = r.counter("tasks_due");
+    EXPECT_EQ(due.value, due.budget);
+    EXPECT_EQ(r.counter("tasks_run").value + r.counter("slips").value, due.value);
+    EXPECT_EQ(r.counter("ticks").value, 1);
+}
+
+TEST(WcetFixtures, RepeatRunsGiveIdenticalCounters) {
+    for (const std::string& name : fixture_names()) {
+        const FixtureReport a = run_fixture(name);
+        const FixtureReport b = run_fixture(name);
+        ASSERT_EQ(a.counters.size(), b.counters.size()) << name;
+        for (std::size_t i = 0; i < a.counters.size(); ++i) {
+            EXPECT_EQ(a.counters[i].value, b.counters[i].value)
+                << name << " " << a.counters[i].name;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace kestrel::wcet
