@@ -41,6 +41,18 @@ if(KESTREL_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
+# libFuzzer targets (tests/fuzz, docs/fuzzing.md; preset "fuzz"): clang only. Everything gets
+# coverage hooks and ASan/UBSan; only the kestrel_fuzz_* executables link libFuzzer's main.
+option(KESTREL_FUZZ "Build the libFuzzer executables kestrel_fuzz_* (clang)" OFF)
+if(KESTREL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KESTREL_FUZZ needs clang (cmake --preset fuzz)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # libccd through pkg-config: Debian's CMake config hard-codes the host's libm, which breaks cross
 # builds; its .pc file reports 2.0 for the 2.1 release.

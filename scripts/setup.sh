@@ -6,7 +6,7 @@ set -euo pipefail
 host_packages=(
   build-essential cmake ninja-build pkg-config ccache git file
   libeigen3-dev libccd-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
-  libmbedtls-dev libapriltag-dev clang-format-14 valgrind jq
+  libmbedtls-dev libapriltag-dev clang-format-14 clang-14 libclang-rt-14-dev valgrind jq
   qemu-user crossbuild-essential-arm64 crossbuild-essential-armhf
   python3 python3-numpy python3-cvxopt r-cran-quadprog
 )

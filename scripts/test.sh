@@ -38,6 +38,7 @@ for preset in host host-debug aarch64 armhf; do
     stage "test $preset" run_ctest "$preset"
   fi
 done
+stage "fuzz smoke" scripts/fuzz.sh --smoke
 arm_binaries() {
   local listing
   listing=$(file build/aarch64/bin/*) || return 1
