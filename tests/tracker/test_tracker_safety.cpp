@@ -210,7 +210,7 @@ TEST(TrackerSafety, NoHeapOverAThousandPlanningCycles) {
     const std::uint64_t cycles = h.tracker().counters().cycles;
     {
         kestrel::test::NoHeapScope guard("1000 planning cycles");
-        h.run(50.0);  // 20 Hz: 1000 cycles
+        h.run(1000.0 / board::kPlanHz + 0.1);  // the board's plan rate: 1000 cycles
     }
     EXPECT_GE(h.tracker().counters().cycles - cycles, 1000u);
     EXPECT_GT(h.tracker().counters().plans_committed, 500u);
