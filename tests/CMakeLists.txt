@@ -41,7 +41,7 @@ kestrel_test_area(camera kestrel_camera)
 
 # Areas with build pieces of their own (fixture runners, fuzz targets) keep them in a
 # CMakeLists.txt inside their folder.
-foreach(area wcet fuzz replay)
+foreach(area wcet fault fuzz replay)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     add_subdirectory(${area})
   endif()

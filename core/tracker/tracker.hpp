@@ -44,6 +44,7 @@ struct TrackerCounters {
     std::uint64_t detections_used = 0;
     std::uint64_t depth_frames = 0;
     std::uint64_t estimator_resets = 0;
+    std::uint64_t plans_failed_injected = 0;  // of plans_failed: forced by fault injection
     std::uint64_t transitions = 0;
     std::uint64_t setpoints = 0;
 };
@@ -113,6 +114,12 @@ class Tracker {
         return use_external_prediction_ ? external_prediction_ : predictor_.prediction();
     }
 
+    // --- fault injection (simulation tests) --------------------------------------------------
+    // Until `until`, every tracking and re-locating plan fails as if the search had found no
+    // path (outcome kSearchFailed, counted in plans_failed and plans_failed_injected), so the
+    // tests can check what the tracker does without a plan.
+    void inject_planner_failure(Timestamp until) { planner_failure_until_ = until; }
+
     // --- cycles -------------------------------------------------------------------------------
     const CycleStatus& plan_cycle(Timestamp now);
     // False when Kestrel must not command (idle, landing, a pilot in control).
@@ -157,6 +164,7 @@ class Tracker {
     void step_emergency(Timestamp now);
     PlanOutcome plan_towards_target(Timestamp now);
     PlanOutcome plan_relocation(Timestamp now);
+    PlanOutcome injected_plan_failure();
     bool brake_from(Timestamp start);
     PlanOutcome commit_plan(PlanOutcome outcome, Timestamp start_time,
                             const map::OccupancyQuery& fenced);
@@ -207,6 +215,7 @@ class Tracker {
     bool reset_seen_ = false;
     bool link_lost_ = false;
     Timestamp link_lost_since_;
+    Timestamp planner_failure_until_;                // inject_planner_failure()
     static constexpr std::size_t kRequestKinds = 6;  // hal::AutopilotCommand values
     Timestamp last_request_[kRequestKinds] = {};
     bool requested_[kRequestKinds] = {};

@@ -258,6 +258,7 @@ template <typename Caps>
 PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
     const predict::TargetPrediction& prediction = current_prediction();
     if (!prediction.has_value()) return status_.outcome = PlanOutcome::kNoPrediction;
+    if (now < planner_failure_until_) return injected_plan_failure();
     const Timestamp start_time = now + Duration::from_seconds(config_.replan_latency_s);
     const traj::KinematicState start = plan_start(start_time);
     const FencedMap fenced(map_, fence());
@@ -302,6 +303,7 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
 
 template <typename Caps>
 PlanOutcome Tracker<Caps>::plan_relocation(Timestamp now) {
+    if (now < planner_failure_until_) return injected_plan_failure();
     const predict::TargetPrediction& prediction = current_prediction();
     const Timestamp start_time = now + Duration::from_seconds(config_.replan_latency_s);
     const traj::KinematicState start = plan_start(start_time);
@@ -324,6 +326,14 @@ PlanOutcome Tracker<Caps>::plan_relocation(Timestamp now) {
         status_.corridor == corridor::CorridorStatus::kStartBlocked)
         return status_.outcome = escape(start_time, start, fenced);
     return commit_plan(outcome, start_time, fenced);
+}
+
+// inject_planner_failure(): the cycle ends as if the front end had found no path.
+template <typename Caps>
+PlanOutcome Tracker<Caps>::injected_plan_failure() {
+    ++counters_.plans_failed;
+    ++counters_.plans_failed_injected;
+    return status_.outcome = PlanOutcome::kSearchFailed;
 }
 
 // The end of every tracking or re-locating plan: a validated plan is flown only when the

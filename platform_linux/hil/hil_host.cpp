@@ -14,6 +14,7 @@
 #include "platform_linux/hil/hil_socket.hpp"
 #include "platform_linux/hil/pseudo_terminal.hpp"
 #include "platform_linux/sim/collision.hpp"
+#include "platform_linux/sim/fault_uart.hpp"
 #include "platform_linux/sim/mission.hpp"
 #include "platform_linux/sim/sim_autopilot.hpp"
 #include "platform_linux/sim/sim_depth_camera.hpp"
@@ -86,7 +87,14 @@ HostResult run_host(const HostOptions& o) {
     if (!pty.open(r.error)) return r;
     r.pty_path = pty.slave_path();
     if (!o.link_path.empty() && !pty.make_link(o.link_path, r.error)) return r;
-    MavlinkVehicle vehicle(autopilot, pty);
+    // uart_corruption faults act on the pty both ways; the other faults are the simulator's.
+    sim::FaultyUart uart(pty, scenario.seed * 0x9E3779B97F4A7C15ULL + 0x0A127);
+    for (std::size_t i = 0; i < scenario.faults.size(); ++i) {
+        if (scenario.faults[i].type == sim::FaultType::kUartCorruption) continue;
+        std::cerr << "warning: faults[" << i << "] (" << to_string(scenario.faults[i].type)
+                  << "): ignored by kestrel_hil_host (only uart_corruption is applied in HIL)\n";
+    }
+    MavlinkVehicle vehicle(autopilot, uart);
     std::cout << "kestrel_hil_host: autopilot (PX4, MAVLink 2) on " << pty.slave_path()
               << (o.link_path.empty() ? "" : " (link " + o.link_path + ")") << "\n";
 
@@ -136,6 +144,13 @@ HostResult run_host(const HostOptions& o) {
             break;
         }
         // 1. physics and sensors to `now`; MAVLink due.
+        double error_rate = 0.0, loss_rate = 0.0;
+        for (const sim::FaultSpec& f : scenario.faults) {
+            if (f.type != sim::FaultType::kUartCorruption || !started || !f.active(t)) continue;
+            error_rate = std::max(error_rate, f.byte_error_rate);
+            loss_rate = std::max(loss_rate, f.byte_loss_rate);
+        }
+        uart.set_rates(error_rate, loss_rate);
         autopilot.step(now);
         const sim::Vehicle& v = autopilot.vehicle();
         const map::BodyPose pose{v.position(), v.orientation()};
@@ -246,6 +261,7 @@ HostResult run_host(const HostOptions& o) {
     r.socket_crc_errors = channel.counters().crc_errors;
     r.parser = vehicle.parser_counters();
     r.vehicle = vehicle.stats();
+    r.uart_faults = uart.counters();
     r.wall_s = seconds_since(wall_start);
     return r;
 }
@@ -303,6 +319,11 @@ std::string host_summary_json(const HostResult& r, const sim::Scenario& scenario
     } else {
         j["flight_link"] = nullptr;
     }
+    const sim::UartFaultCounters& u = r.uart_faults;
+    j["faults"] = {{"uart_bytes_corrupted_tx", u.bytes_corrupted_tx},
+                   {"uart_bytes_lost_tx", u.bytes_lost_tx},
+                   {"uart_bytes_corrupted_rx", u.bytes_corrupted_rx},
+                   {"uart_bytes_lost_rx", u.bytes_lost_rx}};
     j["timing"] = {{"wall_s", r.wall_s}};
     return j.dump(2) + "\n";
 }
@@ -336,6 +357,16 @@ void print_host_summary(const HostResult& r) {
                 static_cast<unsigned long long>(r.detections_sent),
                 static_cast<unsigned long long>(r.depth_frames_sent),
                 static_cast<unsigned long long>(r.socket_crc_errors));
+    if (r.uart_faults.acted() > 0) {
+        const sim::UartFaultCounters& u = r.uart_faults;
+        std::printf(
+            "  uart faults     to flight %llu corrupted, %llu lost; from flight %llu "
+            "corrupted, %llu lost\n",
+            static_cast<unsigned long long>(u.bytes_corrupted_tx),
+            static_cast<unsigned long long>(u.bytes_lost_tx),
+            static_cast<unsigned long long>(u.bytes_corrupted_rx),
+            static_cast<unsigned long long>(u.bytes_lost_rx));
+    }
     std::printf("  steps           %llu lockstep steps in %.1f s wall\n",
                 static_cast<unsigned long long>(r.steps), r.wall_s);
 }

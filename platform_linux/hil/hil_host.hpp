@@ -16,6 +16,7 @@
 #include "params/params.hpp"
 #include "platform_linux/hil/hil_protocol.hpp"
 #include "platform_linux/hil/mavlink_vehicle.hpp"
+#include "platform_linux/sim/fault_uart.hpp"
 #include "platform_linux/sim/scenario.hpp"
 
 namespace kestrel::hil {
@@ -53,7 +54,8 @@ struct HostResult {
     std::uint64_t socket_crc_errors = 0;
     link::ParserCounters parser;  // MAVLink received by the host
     MavlinkVehicleStats vehicle;
-    std::optional<Stats> flight;  // the flight side's own link figures (STATS)
+    sim::UartFaultCounters uart_faults;  // uart_corruption faults applied on the pty
+    std::optional<Stats> flight;         // the flight side's own link figures (STATS)
     std::string pty_path;
 };
 

@@ -19,6 +19,7 @@
 #include "base/time.hpp"
 #include "hal/target_cameras.hpp"
 #include "map/map_frames.hpp"
+#include "platform_linux/common/crc32.hpp"
 
 namespace kestrel::hil {
 
@@ -40,7 +41,7 @@ enum class MessageType : std::uint8_t {
 };
 const char* to_string(MessageType type);
 
-std::uint32_t crc32(const std::uint8_t* data, std::size_t length, std::uint32_t crc = 0);
+using platform::crc32;  // platform_linux/common/crc32.hpp
 
 struct Hello {
     std::uint16_t version = kVersion;

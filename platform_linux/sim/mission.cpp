@@ -7,8 +7,13 @@
 #include <memory>
 
 #include "hal/fakes.hpp"
+#include "platform_linux/common/percentile.hpp"
 #include "platform_linux/common/steady_clock.hpp"
+#include "platform_linux/log/recording_hal.hpp"
+#include "platform_linux/log/sim_records.hpp"
 #include "platform_linux/sim/collision.hpp"
+#include "platform_linux/sim/fault_sensors.hpp"
+#include "platform_linux/sim/mission_report.hpp"
 #include "platform_linux/sim/sim_autopilot.hpp"
 #include "platform_linux/sim/sim_depth_camera.hpp"
 #include "platform_linux/sim/sim_target_cameras.hpp"
@@ -52,11 +57,8 @@ StageStats stage_stats(std::vector<double> v) {
     StageStats s;
     if (v.empty()) return s;
     std::sort(v.begin(), v.end());
-    const auto at = [&](double q) {
-        return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
-    };
-    s.median = at(0.5);
-    s.p99 = at(0.99);
+    s.median = platform::percentile_sorted(v, 0.5);
+    s.p99 = platform::percentile_sorted(v, 0.99);
     s.max = v.back();
     return s;
 }
@@ -115,14 +117,35 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
     depth_config.pixel_skip = params.map_pixel_skip;
     SimDepthCamera depth(world, depth_config);
     CollisionChecker collision(world);
+    FaultInjector faults(scenario.faults, scenario.seed);
+    FaultyTargetCameras faulty_cameras(cameras, faults);
+    FaultyDepthCamera faulty_depth(depth, faults);
 
     platform::SteadyClock wall;
     hal::FakeLog<32> log;
-    auto stack = std::make_unique<Stack>(clock, autopilot, cameras, &depth, &log);
+    // Flight log (docs/flight_log.md): the stack then sees the recording decorators.
+    std::unique_ptr<flightlog::FlightRecorder> flight_log;
+    if (!options.log_path.empty()) {
+        flight_log = std::make_unique<flightlog::FlightRecorder>();
+        flightlog::FlightRecorder::Options log_options;
+        log_options.path = options.log_path;
+        log_options.source = "kestrel_sim";
+        if (options.log_budget_bytes > 0) log_options.budget_bytes = options.log_budget_bytes;
+        std::string log_error;
+        if (!flight_log->open(log_options, params, clock, autopilot, faulty_cameras, &faulty_depth,
+                              nullptr, log_error))
+            throw std::runtime_error("flight log: " + log_error);
+        flightlog::record_sim_world(flight_log->writer(), scenario.name, world);
+    }
+    auto stack =
+        flight_log ? std::make_unique<Stack>(flight_log->clock(), flight_log->link(),
+                                             flight_log->cameras(), flight_log->depth(), &log)
+                   : std::make_unique<Stack>(clock, autopilot, faulty_cameras, &faulty_depth, &log);
     if (stack->configure(config) != Status::kOk)
         throw std::runtime_error("the parameters do not make a valid tracker configuration");
     auto& tracker = stack->tracker();
     if (options.measure_time) stack->set_stopwatch(&wall);
+    if (!options.measure_time && flight_log) stack->set_stopwatch(&clock);  // unrecorded reads
     const bool ground_truth =
         options.ground_truth_prediction || scenario.sensing.ground_truth_prediction;
 
@@ -144,8 +167,10 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
         std::uint64_t plans = 0;
         std::vector<PlanTiming>* timings = nullptr;
         const std::function<void(const tracker::CycleStatus&)>* forward = nullptr;
+        FaultInjector* faults = nullptr;
         void on_cycle(const tracker::CycleStatus& s) override {
             if (forward != nullptr && *forward) (*forward)(s);
+            if (faults != nullptr) faults->on_cycle(s);
             if (s.outcome == tracker::PlanOutcome::kNotPlanned) return;
             ++plans;
             predict.push_back(s.predict_us * 1e-3);
@@ -163,9 +188,17 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
     } recorder;
     if (options.keep_trace) recorder.timings = &trace.plans;
     recorder.forward = &options.on_cycle;
-    stack->set_observer(&recorder);
+    recorder.faults = &faults;
+    const std::function<void(Timestamp)> fail_planner = [&tracker, &flight_log](Timestamp until) {
+        if (flight_log) flightlog::record_planner_failure(flight_log->writer(), until);
+        tracker.inject_planner_failure(until);
+    };
+    stack->set_observer(flight_log ? flight_log->observer(&recorder) : &recorder);
 
-    tracker.command_start_tracking();
+    if (flight_log)
+        flight_log->command(tracker, flightlog::TrackerCommand::kStartTracking);
+    else
+        tracker.command_start_tracking();
     MissionClock mission;
     const Timestamp takeoff_deadline = clock.now() + Duration::from_seconds(kTakeoffTimeout);
     std::array<double, static_cast<std::size_t>(tracker::TrackerState::kCount)> state_time{};
@@ -191,12 +224,17 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
         if (mission.started && t > scenario.duration_s) break;
 
         autopilot.step(now);
+        faults.step(mission.started, t, now, autopilot, fail_planner);
+        faults.observe(autopilot.health().connected, autopilot.vehicle().velocity().norm());
         const Vehicle& vehicle = autopilot.vehicle();
         const map::BodyPose pose{vehicle.position(), vehicle.orientation()};
         const Eigen::Vector3d target_p = target.position(t);
         cameras.update(now, pose, target_p);
         depth.update(now, pose, target_p);
-        if (ground_truth) tracker.set_external_prediction(true_future(target, t, now), now);
+        if (ground_truth && flight_log)
+            flight_log->external_prediction(tracker, true_future(target, t, now), now);
+        else if (ground_truth)
+            tracker.set_external_prediction(true_future(target, t, now), now);
         stack->tick();
 
         if (!mission.started) continue;
@@ -219,6 +257,8 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
             trace.samples.push_back(TraceSample{t, target_p, vehicle.position(),
                                                 static_cast<int>(state), distance, seen, clearance,
                                                 vehicle.yaw()});
+            if (flight_log)
+                flightlog::record_sim_sample(flight_log->writer(), trace.samples.back());
         }
         if (options.progress && t >= next_progress) {
             options.progress(MissionProgress{t, scenario.duration_s, to_string(state), distance});
@@ -243,6 +283,9 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
     result.detections_used = counters.detections_used;
     result.depth_frames = counters.depth_frames;
     result.backend_iterations_max = recorder.iterations_max;
+    result.faults = std::move(faults.report());
+    collect_kestrel_counts(tracker, result.faults.counted);
+    result.faults.counted.link_frames_dropped = autopilot.health().frames_dropped;
     if (!recorder.expansions.empty()) {
         const StageStats e = stage_stats(recorder.expansions);
         result.expansions_median = e.median;
@@ -261,6 +304,10 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
     }
     result.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (flight_log) {
+        flightlog::record_sim_summary(flight_log->writer(), mission_report_json(result));
+        flight_log->close();
+    }
     return result;
 }
 

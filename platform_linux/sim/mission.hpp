@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "params/params.hpp"
+#include "platform_linux/sim/fault_injector.hpp"
 #include "platform_linux/sim/mission_trace.hpp"
 #include "platform_linux/sim/scenario.hpp"
 #include "tracker/tracker_types.hpp"
@@ -31,6 +32,8 @@ struct MissionOptions {
     bool keep_trace = true;                // samples for the report
     std::function<void(const MissionProgress&)> progress;       // about once per simulated second
     std::function<void(const tracker::CycleStatus&)> on_cycle;  // every planning cycle
+    std::string log_path;                // flight log (docs/flight_log.md); empty: none
+    std::uint64_t log_budget_bytes = 0;  // its byte budget; 0: the default (512 MiB)
 };
 
 struct StageStats {
@@ -74,6 +77,7 @@ struct MissionResult {
     std::vector<TaskReport> tasks;
     double wall_s = 0.0;
     MissionTrace trace;
+    FaultReport faults;  // the scenario's fault injection (docs/faults.md)
 };
 
 // The board's parameters with what a scenario decides: the vehicle's limits and take-off height,

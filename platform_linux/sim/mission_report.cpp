@@ -2,6 +2,8 @@
 
 #include <iomanip>
 
+#include "platform_linux/sim/fault_report.hpp"
+
 namespace kestrel::sim {
 
 namespace {
@@ -61,6 +63,7 @@ nlohmann::json mission_report_json(const MissionResult& r) {
           {"wall_s", r.wall_s},
           {"speed_vs_real_time", r.wall_s > 0.0 ? r.duration_s / r.wall_s : 0.0}}},
     };
+    if (!r.faults.faults.empty()) report["faults"] = fault_report_json(r.faults);
     return report;
 }
 
@@ -89,7 +92,9 @@ void print_mission_summary(const MissionResult& r, std::ostream& out) {
     for (const TaskReport& t : r.tasks)
         out << " " << t.name << " " << t.runs << "/" << t.slips << "/" << t.overruns << "/"
             << t.max_ms;
-    out << "\n  simulated " << r.duration_s << " s in " << r.wall_s << " s wall ("
+    out << "\n";
+    print_fault_summary(r.faults, out);
+    out << "  simulated " << r.duration_s << " s in " << r.wall_s << " s wall ("
         << (r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0) << "x real time)\n";
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "platform_linux/sim/fault_spec.hpp"
 #include "platform_linux/sim/target_path.hpp"
 #include "platform_linux/sim/waypoint_target.hpp"
 #include "platform_linux/sim/world.hpp"
@@ -67,6 +68,7 @@ struct Scenario {
     TargetSpec target;
     UavSpec uav;
     SensingSpec sensing;
+    std::vector<FaultSpec> faults;  // docs/faults.md; empty: no fault injection
 };
 
 // The outcome of reading a scenario: a scenario and its warnings, or one error message naming

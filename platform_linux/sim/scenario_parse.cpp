@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "platform_linux/sim/fault_parse.hpp"
 #include "platform_linux/sim/scenario.hpp"
 
 namespace kestrel::sim {
@@ -36,9 +37,6 @@ void check_keys(const json& obj, const std::string& path,
         bool found = false;
         for (const char* k : known) found = found || it.key() == k;
         if (found) continue;
-        if (path.empty() && it.key() == "faults") {
-            fail("faults", "fault injection is not supported yet (planned for a later version)");
-        }
         std::string list;
         for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
         fail(join(path, it.key()), "unknown field (known here: " + list + ")");
@@ -94,6 +92,10 @@ Eigen::Matrix<double, N, 1> vec(const json& j, const std::string& path, const ch
     }
     return v;
 }
+
+// Missions and waypoint times stay within an hour (far beyond any battery): the whole-scenario
+// checks and the simulator sample the mission, so its length bounds their work.
+constexpr double kMaxScenarioTimeS = 3600.0;
 
 constexpr const char* kVec2 = "an array of 2 numbers [x, y]";
 constexpr const char* kVec3 = "an array of 3 numbers [x, y, z]";
@@ -214,6 +216,7 @@ TargetSpec parse_target(const json& j) {
     for (std::size_t i = 0; i < waypoints->size(); ++i) {
         const std::string p = wp + "[" + std::to_string(i) + "]";
         const Eigen::Vector4d v = vec<4>((*waypoints)[i], p, kWaypoint);
+        if (std::abs(v[0]) > kMaxScenarioTimeS) fail(p, "expected a time within +-3600 s");
         if (i > 0 && !(v[0] > t.waypoints.back().t)) {
             std::ostringstream what;
             what << "time " << v[0] << " is not after the previous waypoint's "
@@ -260,7 +263,8 @@ SensingSpec parse_sensing(const json& j) {
 
 Scenario parse_root(const json& root) {
     if (!root.is_object()) throw FieldError("expected a JSON object at the top level" + got(root));
-    check_keys(root, "", {"name", "seed", "duration_s", "world", "target", "uav", "sensing"});
+    check_keys(root, "",
+               {"name", "seed", "duration_s", "world", "target", "uav", "sensing", "faults"});
     Scenario s;
     const json& name = require(root, "name", "", "a non-empty string");
     if (!name.is_string() || name.get<std::string>().empty()) {
@@ -272,10 +276,15 @@ Scenario parse_root(const json& root) {
         s.seed = seed->get<std::uint64_t>();
     }
     s.duration_s = positive(require(root, "duration_s", "", "a number > 0"), "duration_s");
+    if (s.duration_s > kMaxScenarioTimeS) fail("duration_s", "expected at most 3600 s");
     s.world = parse_world(require(root, "world", "", "an object"));
     s.target = parse_target(require(root, "target", "", "an object"));
     s.uav = parse_uav(require(root, "uav", "", "an object"));
     if (const json* sensing = find(root, "sensing")) s.sensing = parse_sensing(*sensing);
+    if (const json* faults = find(root, "faults")) {
+        const std::string error = parse_faults(*faults, s.faults);
+        if (!error.empty()) throw FieldError(error);
+    }
     return s;
 }
 
@@ -286,7 +295,7 @@ ScenarioLoad parse_scenario(const std::string& json_text, const std::string& sou
     json root;
     try {
         root = json::parse(json_text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
         load.error = source + ": invalid JSON: " + e.what();
         return load;
     }

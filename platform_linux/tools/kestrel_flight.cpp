@@ -21,6 +21,7 @@
 #include "platform_linux/link/posix_clock.hpp"
 #include "platform_linux/link/realtime.hpp"
 #include "platform_linux/link/termios_uart.hpp"
+#include "platform_linux/log/recording_hal.hpp"
 #include "tracker/flight_stack.hpp"
 #include "tracker/tracker_capacities.hpp"
 
@@ -44,13 +45,16 @@ struct Args {
     bool land_on_exit = false;
     double duration_s = -1.0;
     double link_timeout_s = 10.0;  // on the flight clock (simulated time under HIL)
+    std::string log_path;          // flight log (docs/flight_log.md); empty: none
+    double log_budget_mb = 512.0;
 };
 
 void usage() {
     std::cerr << "usage: kestrel_flight [--params FILE] [--uart DEVICE] [--baud N]\n"
                  "         [--hil-socket PATH] [--sensors FILE | --no-sensors] [--no-rt]\n"
                  "         [--start] [--duration S]\n"
-                 "         [--land-on-exit] [--link-timeout S]\n";
+                 "         [--land-on-exit] [--link-timeout S]\n"
+                 "         [--log FILE [--log-budget-mb N]]\n";
 }
 
 bool number(const char* text, double& out) {
@@ -86,6 +90,10 @@ int parse(int argc, char** argv, Args& a) {
             a.duration_s = v;
         else if (arg == "--link-timeout" && has && number(argv[++i], v) && v > 0)
             a.link_timeout_s = v;
+        else if (arg == "--log" && has)
+            a.log_path = argv[++i];
+        else if (arg == "--log-budget-mb" && has && number(argv[++i], v) && v > 0)
+            a.log_budget_mb = v;
         else {
             std::cerr << "kestrel_flight: bad argument `" << arg << "`\n";
             usage();
@@ -271,13 +279,34 @@ int main(int argc, char** argv) {
 
     link::AutopilotDriver driver(uart, clock, link_config);
     ConsoleLog log(clock);
-    auto stack =
-        std::make_unique<Stack>(clock, driver, cameras, depth, &log);  // the one allocation
+    // --log: the stack sees the recording decorators (docs/flight_log.md).
+    flightlog::FlightRecorder flight_log;
+    const bool logging = !a.log_path.empty();
+    if (logging) {
+        flightlog::FlightRecorder::Options log_options;
+        log_options.path = a.log_path;
+        log_options.source = "kestrel_flight";
+        log_options.budget_bytes = static_cast<std::uint64_t>(a.log_budget_mb * 1048576.0);
+        if (!flight_log.open(log_options, params, clock, driver, cameras, depth, &log, error)) {
+            std::cerr << "kestrel_flight: flight log: " << error << "\n";
+            return 2;
+        }
+    }
+    auto stack = logging ? std::make_unique<Stack>(flight_log.clock(), flight_log.link(),
+                                                   flight_log.cameras(), flight_log.depth(), &log)
+                         : std::make_unique<Stack>(clock, driver, cameras, depth,
+                                                   &log);  // the one allocation
     if (stack->configure(tracker_config) != Status::kOk) {
         std::cerr << "kestrel_flight: the task table or tracker configuration is invalid\n";
         return 2;
     }
     if (use_hil) stack->set_stopwatch(&posix_clock);  // stage times in wall time, not sim time
+    if (logging) {
+        // Stage timing reads the POSIX clock unrecorded: the log holds only the scheduler's
+        // own clock reads (without a stopwatch it would time tasks on the recorded clock).
+        stack->set_stopwatch(&posix_clock);
+        stack->set_observer(flight_log.observer(nullptr));
+    }
     platform::RealtimeOptions rt_options;
     rt_options.no_rt = a.no_rt;
     const platform::RealtimeReport rt = platform::setup_realtime(rt_options);
@@ -337,7 +366,10 @@ int main(int argc, char** argv) {
                 phase = Phase::kRunning;
                 running_since = now;
                 print_link(driver, now);
-                if (a.start) stack->tracker().command_start_tracking();
+                if (a.start && logging)
+                    flight_log.command(stack->tracker(), flightlog::TrackerCommand::kStartTracking);
+                else if (a.start)
+                    stack->tracker().command_start_tracking();
             } else if ((now - started).seconds() > a.link_timeout_s) {
                 std::cerr << "kestrel_flight: the autopilot on " << a.uart
                           << " did not answer within " << a.link_timeout_s

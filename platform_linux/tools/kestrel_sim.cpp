@@ -1,7 +1,7 @@
 // kestrel_sim: flies one simulated mission and writes its report.
 //
 //   kestrel_sim [--scenario FILE] [--seed N] [--duration S] [--report DIR] [--params FILE]
-//               [--ground-truth-prediction] [--quiet]
+//               [--ground-truth-prediction] [--quiet] [--log FILE [--log-budget-mb N]]
 //
 // Without arguments: the built-in default scenario (the paper's medium case). Exit codes: 0 when
 // the mission ran (whatever its score), 2 for bad arguments, scenario or parameter files, 1 for
@@ -25,12 +25,15 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: kestrel_sim [--scenario FILE] [--seed N] [--duration S] [--report DIR]\n"
-    "                   [--params FILE] [--ground-truth-prediction] [--quiet]\n";
+    "                   [--params FILE] [--ground-truth-prediction] [--quiet]\n"
+    "                   [--log FILE [--log-budget-mb N]]   (flight log, docs/flight_log.md)\n";
 
 struct Args {
     std::string scenario;
     std::string report = "kestrel-report";
     std::string params;
+    std::string log;
+    double log_budget_mb = 0.0;  // 0: the flight log's default
     bool has_seed = false;
     std::uint64_t seed = 0;
     double duration = 0.0;
@@ -76,6 +79,17 @@ bool parse_args(int argc, char** argv, Args& args, std::string& error) {
                     "--duration expects a positive number of seconds, got `" + std::string(v) + "`";
                 return false;
             }
+        } else if (a == "--log") {
+            if (!(v = value("--log"))) return false;
+            args.log = v;
+        } else if (a == "--log-budget-mb") {
+            if (!(v = value("--log-budget-mb"))) return false;
+            char* end = nullptr;
+            args.log_budget_mb = std::strtod(v, &end);
+            if (*v == '\0' || *end != '\0' || !(args.log_budget_mb > 0.0)) {
+                error = "--log-budget-mb expects a positive number, got `" + std::string(v) + "`";
+                return false;
+            }
         } else if (a == "--ground-truth-prediction") {
             args.ground_truth = true;
         } else if (a == "--quiet") {
@@ -110,6 +124,8 @@ int main(int argc, char** argv) {
             return 2;
         }
         scenario = *load.scenario;
+        for (const std::string& w : sim::sim_ignored_fault_warnings(scenario.faults))
+            std::cerr << "warning: " << args.scenario << ": " << w << "\n";
     }
     if (args.has_seed) scenario.seed = args.seed;
     if (args.duration > 0.0) scenario.duration_s = args.duration;
@@ -124,6 +140,8 @@ int main(int argc, char** argv) {
 
     sim::MissionOptions options;
     options.ground_truth_prediction = args.ground_truth;
+    options.log_path = args.log;
+    options.log_budget_bytes = static_cast<std::uint64_t>(args.log_budget_mb * 1048576.0);
     const bool terminal = isatty(STDERR_FILENO) && !args.quiet;
     if (terminal) {
         options.progress = [](const sim::MissionProgress& p) {

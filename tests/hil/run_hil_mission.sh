@@ -6,7 +6,9 @@
 #     RUNNER: a command prefix for the flight binary, e.g. qemu-aarch64 -L /usr/aarch64-linux-gnu
 #   environment: HIL_DURATION (mission seconds after take-off, default 4),
 #     HIL_MIN_TRACKING (tracking-rate floor, default 0.6), HIL_WORK_DIR (kept if set),
-#     HIL_SCENARIO (scenario file; default: the built-in default scenario)
+#     HIL_SCENARIO (scenario file; default: the built-in default scenario),
+#     HIL_REPLAY (a kestrel_replay binary: the flight side's log, flight.klog, must replay
+#     identically; docs/flight_log.md)
 # Exit 0 when the mission completed with tracking >= the floor, no collision, no CRC errors on
 # either side and offboard entered through the handshake; 1 otherwise.
 set -euo pipefail
@@ -36,7 +38,8 @@ for _ in $(seq 100); do
 done
 flight_rc=0
 ${runner[@]+"${runner[@]}"} "$flight_bin" --uart "$work/autopilot" --hil-socket "$work/hil.sock" \
-  --params "$work/flight.params" --no-rt --start >"$work/flight.log" 2>&1 || flight_rc=$?
+  --params "$work/flight.params" --no-rt --start --log "$work/flight.klog" \
+  >"$work/flight.log" 2>&1 || flight_rc=$?
 host_rc=0
 wait "$host_pid" || host_rc=$?
 cat "$work/host.log"
@@ -58,6 +61,9 @@ failures=$(jq -r --argjson floor "$floor" '
     (if .offboard.via_handshake then empty else "offboard not entered via the handshake" end)
   ] | .[]' "$work/summary.json")
 if [[ $flight_rc -ne 0 ]]; then failures+=$'\n'"kestrel_flight exit code $flight_rc"; fi
+if [[ -n "${HIL_REPLAY:-}" ]] && ! "$HIL_REPLAY" "$work/flight.klog" --quiet >"$work/replay.log" 2>&1; then
+  failures+=$'\n'"the flight log does not replay identically: $(tail -n 1 "$work/replay.log")"
+fi
 if [[ -n "${failures//[$'\n ']/}" ]]; then
   echo "FAIL:"
   echo "$failures" | sed '/^$/d; s/^/  /'

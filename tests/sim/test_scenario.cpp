@@ -224,7 +224,8 @@ TEST(Scenario, UnknownFieldsAreErrors) {
                                   "mean_speed, max_speed, max_acc, height)"));
     j = minimal();
     j["faults"] = json::object();
-    EXPECT_CONTAINS(error_of(j), ("field `faults`: fault injection is not supported yet"));
+    EXPECT_CONTAINS(error_of(j),
+                    ("field `faults`: expected an array of fault objects, got object"));
 }
 
 TEST(Scenario, WaypointTimesMustStrictlyIncrease) {

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# kestrel_sim --log and kestrel_replay end to end, with the replay tool's exit codes:
+# 0 for an intact identical log, 1 for a damaged one (its intact part replayed), 2 for a file
+# that is not a flight log.
+#   replay_cli.sh SIM_BIN REPLAY_BIN SCENARIO
+set -euo pipefail
+sim_bin="$1"
+replay_bin="$2"
+scenario="$3"
+work="$(mktemp -d /tmp/kestrel-replay-cli.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$sim_bin" --scenario "$scenario" --duration 0.5 --quiet --report "$work/sim" \
+  --log "$work/m.klog" >/dev/null
+rc=0
+"$replay_bin" "$work/m.klog" --csv "$work/csv" --report "$work/report" >"$work/out.txt" || rc=$?
+cat "$work/out.txt"
+[[ $rc -eq 0 ]] || fail "intact log: exit $rc"
+grep -q identical "$work/out.txt" || fail "no 'identical' in the summary"
+for f in csv/cycles.csv csv/setpoints.csv csv/commands.csv report/report.json report/report.html; do
+  [[ -s "$work/$f" ]] || fail "missing $f"
+done
+[[ "$(jq .replay.identical "$work/report/report.json")" == "true" ]] || fail "report.json: not identical"
+
+size=$(stat -c %s "$work/m.klog")
+head -c $((size / 2)) "$work/m.klog" >"$work/cut.klog"
+rc=0
+"$replay_bin" "$work/cut.klog" >"$work/cut.txt" || rc=$?
+cat "$work/cut.txt"
+[[ $rc -eq 1 ]] || fail "truncated log: exit $rc, expected 1"
+grep -q "log damaged: offset" "$work/cut.txt" || fail "truncated log: no offset in the message"
+grep -q identical "$work/cut.txt" || fail "truncated log: the intact part did not replay identically"
+
+head -c 100 /dev/zero >"$work/zero.klog"
+rc=0
+"$replay_bin" "$work/zero.klog" 2>"$work/zero.txt" || rc=$?
+[[ $rc -eq 2 ]] || fail "not a log: exit $rc, expected 2"
+echo "PASS"
