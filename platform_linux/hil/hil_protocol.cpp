@@ -1,125 +1,15 @@
 #include "platform_linux/hil/hil_protocol.hpp"
 
-#include <array>
 #include <cstring>
+
+#include "platform_linux/common/byte_codec.hpp"
 
 namespace kestrel::hil {
 
 namespace {
 
-class Writer {
-  public:
-    explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
-    void u8(std::uint8_t v) { out_.push_back(v); }
-    void u16(std::uint16_t v) { raw(&v, 2); }
-    void u32(std::uint32_t v) { raw(&v, 4); }
-    void u64(std::uint64_t v) { raw(&v, 8); }
-    void i64(std::int64_t v) { raw(&v, 8); }
-    void f64(double v) { raw(&v, 8); }
-    void vec3(const Eigen::Vector3d& v) {
-        for (int i = 0; i < 3; ++i) f64(v[i]);
-    }
-    void quat(const Eigen::Quaterniond& q) {
-        f64(q.w());
-        f64(q.x());
-        f64(q.y());
-        f64(q.z());
-    }
-    void pose(const Eigen::Isometry3d& p) {
-        vec3(p.translation());
-        quat(Eigen::Quaterniond(p.rotation()));
-    }
-
-  private:
-    // Little-endian hosts only (x86_64, aarch64, armhf): the bytes are the value's.
-    void raw(const void* p, std::size_t n) {
-        const auto* b = static_cast<const std::uint8_t*>(p);
-        out_.insert(out_.end(), b, b + n);
-    }
-    std::vector<std::uint8_t>& out_;
-};
-
-class Reader {
-  public:
-    Reader(const std::uint8_t* data, std::size_t length) : p_(data), end_(data + length) {}
-    bool ok() const { return ok_; }
-    bool done() const { return ok_ && p_ == end_; }
-    std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
-    std::uint8_t u8() {
-        std::uint8_t v = 0;
-        raw(&v, 1);
-        return v;
-    }
-    std::uint16_t u16() {
-        std::uint16_t v = 0;
-        raw(&v, 2);
-        return v;
-    }
-    std::uint32_t u32() {
-        std::uint32_t v = 0;
-        raw(&v, 4);
-        return v;
-    }
-    std::uint64_t u64() {
-        std::uint64_t v = 0;
-        raw(&v, 8);
-        return v;
-    }
-    std::int64_t i64() {
-        std::int64_t v = 0;
-        raw(&v, 8);
-        return v;
-    }
-    double f64() {
-        double v = 0;
-        raw(&v, 8);
-        return v;
-    }
-    Eigen::Vector3d vec3() {
-        Eigen::Vector3d v;
-        for (int i = 0; i < 3; ++i) v[i] = f64();
-        return v;
-    }
-    Eigen::Quaterniond quat() {
-        const double w = f64(), x = f64(), y = f64(), z = f64();
-        return Eigen::Quaterniond(w, x, y, z);
-    }
-    // A pose with a finite translation and a unit quaternion (within 1e-6), else not ok.
-    Eigen::Isometry3d pose() {
-        const Eigen::Vector3d t = vec3();
-        const Eigen::Quaterniond q = quat();
-        if (!t.allFinite() || !q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 1e-6)
-            ok_ = false;
-        Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-        if (ok_) {
-            p.linear() = q.normalized().toRotationMatrix();
-            p.translation() = t;
-        }
-        return p;
-    }
-    const std::uint8_t* take(std::size_t n) {
-        if (remaining() < n) {
-            ok_ = false;
-            return nullptr;
-        }
-        const std::uint8_t* at = p_;
-        p_ += n;
-        return at;
-    }
-
-  private:
-    void raw(void* v, std::size_t n) {
-        if (remaining() < n) {
-            ok_ = false;
-            return;
-        }
-        std::memcpy(v, p_, n);
-        p_ += n;
-    }
-    const std::uint8_t* p_;
-    const std::uint8_t* end_;
-    bool ok_ = true;
-};
+using platform::ByteReader;
+using platform::ByteWriter;
 
 // Starts a frame at the end of `out`; finish() writes its length and CRC.
 std::size_t begin_frame(MessageType type, std::vector<std::uint8_t>& out) {
@@ -136,7 +26,7 @@ void finish_frame(std::size_t at, std::vector<std::uint8_t>& out) {
     const auto length = static_cast<std::uint32_t>(out.size() - at - kHeaderLength);
     std::memcpy(out.data() + at + 4, &length, 4);
     const std::uint32_t crc = crc32(out.data() + at, out.size() - at);
-    Writer(out).u32(crc);
+    ByteWriter(out).u32(crc);
 }
 
 bool known_type(std::uint8_t type) {
@@ -177,7 +67,7 @@ std::size_t DepthFrameMessage::expected_samples() const {
 
 void append_hello(const Hello& m, std::vector<std::uint8_t>& out) {
     const std::size_t at = begin_frame(MessageType::kHello, out);
-    Writer w(out);
+    ByteWriter w(out);
     w.u16(m.version);
     w.u32(m.step_us);
     w.u16(m.depth_width);
@@ -189,7 +79,7 @@ void append_hello(const Hello& m, std::vector<std::uint8_t>& out) {
 
 void append_time_step(const TimeStep& m, std::vector<std::uint8_t>& out) {
     const std::size_t at = begin_frame(MessageType::kTimeStep, out);
-    Writer w(out);
+    ByteWriter w(out);
     w.i64(m.t.us());
     w.u64(m.link_bytes);
     finish_frame(at, out);
@@ -197,7 +87,7 @@ void append_time_step(const TimeStep& m, std::vector<std::uint8_t>& out) {
 
 void append_ack(const Ack& m, std::vector<std::uint8_t>& out) {
     const std::size_t at = begin_frame(MessageType::kAck, out);
-    Writer w(out);
+    ByteWriter w(out);
     w.i64(m.t.us());
     w.u64(m.link_bytes);
     finish_frame(at, out);
@@ -205,7 +95,7 @@ void append_ack(const Ack& m, std::vector<std::uint8_t>& out) {
 
 void append_detection(const hal::TargetDetection& m, std::vector<std::uint8_t>& out) {
     const std::size_t at = begin_frame(MessageType::kDetection, out);
-    Writer w(out);
+    ByteWriter w(out);
     w.u8(m.camera_id);
     w.u16(m.tag_id);
     w.i64(m.stamp.us());
@@ -217,7 +107,7 @@ void append_detection(const hal::TargetDetection& m, std::vector<std::uint8_t>& 
 void append_depth_frame(const DepthFrameMessage& h, const std::uint16_t* depth_mm,
                         std::vector<std::uint8_t>& out) {
     const std::size_t at = begin_frame(MessageType::kDepthFrame, out);
-    Writer w(out);
+    ByteWriter w(out);
     const std::uint8_t skip = h.skip == 0 ? 1 : h.skip;
     w.i64(h.stamp.us());
     w.u16(h.width);
@@ -236,13 +126,13 @@ void append_depth_frame(const DepthFrameMessage& h, const std::uint16_t* depth_m
 
 void append_end(const End& m, std::vector<std::uint8_t>& out) {
     const std::size_t at = begin_frame(MessageType::kEnd, out);
-    Writer(out).i64(m.t.us());
+    ByteWriter(out).i64(m.t.us());
     finish_frame(at, out);
 }
 
 void append_stats(const Stats& m, std::vector<std::uint8_t>& out) {
     const std::size_t at = begin_frame(MessageType::kStats, out);
-    Writer w(out);
+    ByteWriter w(out);
     w.u64(m.frames_received);
     w.u64(m.crc_errors);
     w.u64(m.frames_dropped);
@@ -256,47 +146,48 @@ void append_stats(const Stats& m, std::vector<std::uint8_t>& out) {
 
 bool decode(const RawMessage& raw, Hello& out) {
     if (raw.type != MessageType::kHello) return false;
-    Reader r(raw.payload.data(), raw.payload.size());
+    ByteReader r(raw.payload.data(), raw.payload.size());
     out.version = r.u16();
     out.step_us = r.u32();
     out.depth_width = r.u16();
     out.depth_height = r.u16();
     const std::uint8_t cameras = r.u8();
     out.camera_to_body.clear();
-    for (std::uint8_t i = 0; i < cameras && r.ok(); ++i) out.camera_to_body.push_back(r.pose());
-    return r.done() && out.step_us > 0;
+    for (std::uint8_t i = 0; i < cameras && !r.failed(); ++i)
+        out.camera_to_body.push_back(r.pose());
+    return !r.failed() && r.at_end() && out.step_us > 0;
 }
 
 bool decode(const RawMessage& raw, TimeStep& out) {
     if (raw.type != MessageType::kTimeStep) return false;
-    Reader r(raw.payload.data(), raw.payload.size());
+    ByteReader r(raw.payload.data(), raw.payload.size());
     out.t = Timestamp::from_us(r.i64());
     out.link_bytes = r.u64();
-    return r.done();
+    return !r.failed() && r.at_end();
 }
 
 bool decode(const RawMessage& raw, Ack& out) {
     if (raw.type != MessageType::kAck) return false;
-    Reader r(raw.payload.data(), raw.payload.size());
+    ByteReader r(raw.payload.data(), raw.payload.size());
     out.t = Timestamp::from_us(r.i64());
     out.link_bytes = r.u64();
-    return r.done();
+    return !r.failed() && r.at_end();
 }
 
 bool decode(const RawMessage& raw, hal::TargetDetection& out) {
     if (raw.type != MessageType::kDetection) return false;
-    Reader r(raw.payload.data(), raw.payload.size());
+    ByteReader r(raw.payload.data(), raw.payload.size());
     out.camera_id = r.u8();
     out.tag_id = r.u16();
     out.stamp = Timestamp::from_us(r.i64());
     out.position = r.vec3();
     out.orientation = r.quat();
-    return r.done();  // finiteness is the tracker's to check (it counts rejects)
+    return !r.failed() && r.at_end();  // finiteness is the tracker's to check (it counts rejects)
 }
 
 bool decode(const RawMessage& raw, DepthFrameMessage& out) {
     if (raw.type != MessageType::kDepthFrame) return false;
-    Reader r(raw.payload.data(), raw.payload.size());
+    ByteReader r(raw.payload.data(), raw.payload.size());
     out.stamp = Timestamp::from_us(r.i64());
     out.width = r.u16();
     out.height = r.u16();
@@ -306,24 +197,24 @@ bool decode(const RawMessage& raw, DepthFrameMessage& out) {
     out.intrinsics.cx = r.f64();
     out.intrinsics.cy = r.f64();
     out.camera_to_body = r.pose();
-    if (!r.ok() || out.skip == 0 || r.remaining() != 2 * out.expected_samples()) return false;
+    if (!!r.failed() || out.skip == 0 || r.remaining() != 2 * out.expected_samples()) return false;
     out.samples.resize(out.expected_samples());
     const std::uint8_t* data = r.take(2 * out.samples.size());
     if (data != nullptr && !out.samples.empty())
         std::memcpy(out.samples.data(), data, 2 * out.samples.size());
-    return r.done();
+    return !r.failed() && r.at_end();
 }
 
 bool decode(const RawMessage& raw, End& out) {
     if (raw.type != MessageType::kEnd) return false;
-    Reader r(raw.payload.data(), raw.payload.size());
+    ByteReader r(raw.payload.data(), raw.payload.size());
     out.t = Timestamp::from_us(r.i64());
-    return r.done();
+    return !r.failed() && r.at_end();
 }
 
 bool decode(const RawMessage& raw, Stats& out) {
     if (raw.type != MessageType::kStats) return false;
-    Reader r(raw.payload.data(), raw.payload.size());
+    ByteReader r(raw.payload.data(), raw.payload.size());
     out.frames_received = r.u64();
     out.crc_errors = r.u64();
     out.frames_dropped = r.u64();
@@ -332,7 +223,7 @@ bool decode(const RawMessage& raw, Stats& out) {
     out.tx_overflows = r.u64();
     out.steps = r.u64();
     out.tracker_state = r.u8();
-    return r.done();
+    return !r.failed() && r.at_end();
 }
 
 void expand_depth(const DepthFrameMessage& m, std::uint16_t* depth_mm) {

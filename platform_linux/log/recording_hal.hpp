@@ -113,20 +113,7 @@ class FlightRecorder {
     template <typename Tracker>
     void command(Tracker& tracker, TrackerCommand command) {
         record_tracker_command(writer_, command);
-        switch (command) {
-            case TrackerCommand::kTakeoff:
-                tracker.command_takeoff();
-                break;
-            case TrackerCommand::kStartTracking:
-                tracker.command_start_tracking();
-                break;
-            case TrackerCommand::kStopTracking:
-                tracker.command_stop_tracking();
-                break;
-            case TrackerCommand::kLand:
-                tracker.command_land();
-                break;
-        }
+        apply_tracker_command(tracker, command);
     }
     template <typename Tracker>
     void external_prediction(Tracker& tracker, const predict::TargetPrediction& p, Timestamp now) {

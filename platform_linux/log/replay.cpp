@@ -17,23 +17,8 @@ using Stack = tracker::FlightStack<tracker::BoardCapacities>;
 
 bool apply_command(Stack::TrackerType& tracker, const Record& r) {
     ByteReader br = r.reader();
-    switch (static_cast<TrackerCommand>(br.u8())) {
-        case TrackerCommand::kTakeoff:
-            tracker.command_takeoff();
-            break;
-        case TrackerCommand::kStartTracking:
-            tracker.command_start_tracking();
-            break;
-        case TrackerCommand::kStopTracking:
-            tracker.command_stop_tracking();
-            break;
-        case TrackerCommand::kLand:
-            tracker.command_land();
-            break;
-        default:
-            return false;
-    }
-    return !br.failed();
+    const auto command = static_cast<TrackerCommand>(br.u8());
+    return !br.failed() && apply_tracker_command(tracker, command);
 }
 
 }  // namespace

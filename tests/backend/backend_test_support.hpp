@@ -3,6 +3,8 @@
 // segments of a random polyline), plus L-shaped and zig-zag ones.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -57,6 +59,30 @@ struct CorridorCase {
     traj::KinematicState start;
     traj::KinematicState end;
 };
+
+// Independent check of an optimizer's answer at 5x the validator's sampling density: inside the
+// corridor, within the limits, and at the boundary states.
+template <typename Trajectory, typename Config>
+void expect_valid_answer(const Trajectory& out, const CorridorCase& c, const Config& config,
+                         bool check_end_acceleration) {
+    ASSERT_FALSE(out.empty());
+    const double total = out.duration();
+    for (double t = 0.0; t <= total; t += 0.002) {
+        const traj::KinematicState s = out.state(t);
+        bool inside = false;
+        for (const auto& b : c.corridor) inside = inside || b.exteriorDistance(s.p) < 1e-5;
+        ASSERT_TRUE(inside) << t;
+        ASSERT_LE(s.v.norm(), config.max_speed + 0.01) << t;
+        ASSERT_LE(s.a.norm(), config.max_accel + 0.01) << t;
+    }
+    EXPECT_LT((out.position(0.0) - c.start.p).norm(), 1e-6);
+    EXPECT_LT((out.velocity(0.0) - c.start.v).norm(), 1e-6);
+    EXPECT_LT((out.position(total) - c.end.p).norm(), 1e-6);
+    EXPECT_LT((out.velocity(total) - c.end.v).norm(), 1e-6);
+    if (check_end_acceleration) {
+        EXPECT_LT((out.acceleration(total) - c.end.a).norm(), 1e-6);
+    }
+}
 
 inline Eigen::AlignedBox3d box_around(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                       const Eigen::Vector3d& grow) {
