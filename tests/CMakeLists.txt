@@ -60,6 +60,10 @@ else()
 endif()
 set_tests_properties(hil.mission PROPERTIES LABELS hil TIMEOUT 300
                      ENVIRONMENT "HIL_DURATION=4;HIL_MIN_TRACKING=0.6")
+# On the host the flight side's log must also replay identically (docs/flight_log.md).
+if(NOT CMAKE_CROSSCOMPILING)
+  set_property(TEST hil.mission APPEND PROPERTY ENVIRONMENT "HIL_REPLAY=$<TARGET_FILE:kestrel_replay>")
+endif()
 
 # kestrel_flight refuses to start when a camera of its sensor rig is missing (exit 2, naming it).
 if(NOT CMAKE_CROSSCOMPILING)
