@@ -15,8 +15,9 @@ namespace {
 using test::BoxWorld;
 using test::Corridor;
 using test::CorridorCase;
-using BoardOptimizer =
-    TrajectoryOptimizer<board::kTrajectoryPieces, board::kLbfgsDimension, board::kLbfgsHistory>;
+// The capacities the regression cases were found with (sitl / Jetson): with a board's smaller
+// ones the first attempt splits into other pieces and the cases change.
+using BoardOptimizer = TrajectoryOptimizer<32, 128, 16>;
 
 Eigen::AlignedBox3d box(double x0, double y0, double z0, double x1, double y1, double z1) {
     return Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1));

@@ -95,14 +95,14 @@ TEST(LogFormat, LogFromAnotherBoardIsRefused) {
     const std::string path = temp_path("other_board.klog");
     const RemoveOnExit remove_log{path};
     BoardIdentity other = this_board();
-    other.name = "rpi4";
+    other.name = "no-such-board";
     {
         LogWriter w;
         ASSERT_TRUE(w.open(path, header_for(other)));
     }
     ReplayResult r = replay_log(path);
     EXPECT_FALSE(r.usable);
-    EXPECT_NE(r.error.find("board `rpi4`"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("board `no-such-board`"), std::string::npos) << r.error;
     EXPECT_NE(r.error.find(std::string("this build is board `") + this_board().name),
               std::string::npos)
         << r.error;

@@ -3,6 +3,7 @@
 // machine-independent: the counters are work, not time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "wcet_fixture.hpp"
@@ -62,8 +63,9 @@ TEST(WcetFixtures, MapFullFrameAtMaxRange) {
     EXPECT_EQ(r.counter("readings_hit").value, readings.value) << "every reading is a hit";
     const WorkCounter rays = r.counter("rays_cast");
     EXPECT_LE(rays.value, rays.budget);
-    // Merging must save little: at least a third of the readings become their own ray.
-    EXPECT_GE(3 * rays.value, readings.value);
+    // Merging must save little: at least a third of the readings become their own ray, or the
+    // ray budget is what stops them (smaller boards).
+    EXPECT_GE(3 * rays.value, std::min(readings.value, 3 * rays.budget));
     const WorkCounter over = r.counter("rays_over_budget");
     if (rays.value < rays.budget) {
         EXPECT_EQ(over.value, 0);
