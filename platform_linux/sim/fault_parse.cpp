@@ -3,23 +3,17 @@
 #include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
+
+#include "platform_linux/sim/json_fields.hpp"
 
 namespace kestrel::sim {
 
 namespace {
 
+using json_fields::fail;
+using json_fields::got;
+using json_fields::require;
 using nlohmann::json;
-
-struct FaultFieldError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-[[noreturn]] void fail(const std::string& field, const std::string& what) {
-    throw FaultFieldError("field `" + field + "`: " + what);
-}
-
-std::string got(const json& j) { return std::string(", got ") + j.type_name(); }
 
 // The fields each type takes besides `type` and `start_s` (every type but odometry_jump also
 // takes `duration_s`).
@@ -44,13 +38,6 @@ std::string type_list() {
     for (const TypeFields& t : kTypes)
         list += std::string(list.empty() ? "" : ", ") + to_string(t.type);
     return list;
-}
-
-const json& require(const json& obj, const char* key, const std::string& path,
-                    const std::string& expected) {
-    const auto it = obj.find(key);
-    if (it == obj.end()) fail(path + "." + key, "missing (required: " + expected + ")");
-    return *it;
 }
 
 double number(const json& j, const std::string& path, const char* expected) {
@@ -177,7 +164,7 @@ std::string parse_faults(const json& faults, std::vector<FaultSpec>& out) {
         if (!faults.is_array()) fail("faults", "expected an array of fault objects" + got(faults));
         for (std::size_t i = 0; i < faults.size(); ++i)
             out.push_back(parse_fault(faults[i], "faults[" + std::to_string(i) + "]"));
-    } catch (const FaultFieldError& e) {
+    } catch (const json_fields::FieldError& e) {
         out.clear();
         return e.what();
     }

@@ -5,30 +5,21 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <stdexcept>
 
 #include "platform_linux/sim/fault_parse.hpp"
+#include "platform_linux/sim/json_fields.hpp"
 #include "platform_linux/sim/scenario.hpp"
 
 namespace kestrel::sim {
 
 namespace {
 
+using json_fields::fail;
+using json_fields::FieldError;
+using json_fields::got;
+using json_fields::join;
+using json_fields::require;
 using nlohmann::json;
-
-struct FieldError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-[[noreturn]] void fail(const std::string& field, const std::string& what) {
-    throw FieldError("field `" + field + "`: " + what);
-}
-
-std::string join(const std::string& parent, const std::string& key) {
-    return parent.empty() ? key : parent + "." + key;
-}
-
-std::string got(const json& j) { return std::string(", got ") + j.type_name(); }
 
 // Unknown fields are errors: a typo must not silently become a default.
 void check_keys(const json& obj, const std::string& path,
@@ -51,13 +42,6 @@ const json& object_at(const json& j, const std::string& path) {
 const json* find(const json& obj, const char* key) {
     const auto it = obj.find(key);
     return it == obj.end() ? nullptr : &*it;
-}
-
-const json& require(const json& obj, const char* key, const std::string& path,
-                    const std::string& expected) {
-    const json* j = find(obj, key);
-    if (j == nullptr) fail(join(path, key), "missing (required: " + expected + ")");
-    return *j;
 }
 
 double number(const json& j, const std::string& path) {
