@@ -39,7 +39,7 @@ struct MapConfig {
     double prob_occupied = 0.80;
     double min_range = 0.2;
     double max_range = 4.5;
-    int pixel_skip = 2;
+    int pixel_skip = 4;
     std::size_t max_rays_per_frame = 0;  // 0: the map instantiation's capacity
     double inflation_radius = 0.3;
     double target_mask_margin = 0.3;

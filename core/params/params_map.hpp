@@ -16,7 +16,7 @@
     X(double, map_prob_occupied, 0.80, 0.501, 0.999, "a voxel is occupied at or above this")      \
     X(double, map_min_range, 0.2, 0.0, 10.0, "readings nearer than this are invalid, m")          \
     X(double, map_max_range, 4.5, 0.1, 6.0, "hits beyond this only clear space up to it, m")      \
-    X(int, map_pixel_skip, 2, 1, 32, "use every n-th pixel of a depth image in u and v")          \
+    X(int, map_pixel_skip, 4, 1, 32, "use every n-th pixel of a depth image in u and v")          \
     X(int, map_max_rays_per_frame, 0, 0, 1000000,                                                 \
       "ray budget per frame after merging; 0: the board's capacity (at most that)")               \
     X(double, map_inflation_radius, 0.3, 0.0, 1.0, "vehicle radius used for inflation, m")        \

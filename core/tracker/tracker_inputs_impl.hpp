@@ -111,26 +111,40 @@ map::IntegrationReport Tracker<Caps>::on_depth_frame(map::DepthFrame& frame) {
 
 // Along the trajectory while moving (the depth camera sees where the vehicle goes), but never
 // with the target farther off the heading than the camera array covers; when slow, towards
-// where the target is (or was last seen); in HOLD with the target lost, turning on the spot so
-// the camera array sweeps all around. Or always towards the target (kFaceTarget).
+// where the target is (or, when lost, where the prediction put it); with the target lost in HOLD,
+// or re-locating with nowhere left to look, turning on the spot so the camera array sweeps all
+// around. Or always towards the target (kFaceTarget).
 template <typename Caps>
 double Tracker<Caps>::wanted_yaw(Timestamp now, const traj::KinematicState& s) const {
     const double current = yaw_.yaw();
     const predict::TargetPrediction& prediction = current_prediction();
+    const bool ready = target_ready(now);
     Eigen::Vector3d target = last_seen_;
-    if (prediction.has_value() && target_ready(now)) target = prediction.position(now);
+    if (prediction.has_value()) {
+        // Lost: where the prediction last put the target, which is where re-location goes.
+        const Timestamp t =
+            ready ? now
+                  : std::min(std::max(now, prediction.valid_from()), prediction.valid_until());
+        target = prediction.position(t);
+    }
     const Eigen::Vector3d to_target = target - s.p;
     const bool target_known = have_detection_;
     if (config_.yaw_mode == YawMode::kFaceTarget)
         return target_known ? heading_of(to_target.x(), to_target.y(), current, 0.3) : current;
-    if (state_ == TrackerState::kHold && !target_ready(now)) return wrap_angle(current + 1.0);
+    const bool slow = s.v.head<2>().norm() < config_.yaw_along_speed;
+    // Sweep when there is nowhere better to look: holding, or re-locating that has arrived (or
+    // whose goal is where the vehicle already is, as when the target walked under it).
+    const bool arrived = now >= committed_.end_time() || to_target.head<2>().norm() < 1.0;
+    if (!ready &&
+        (state_ == TrackerState::kHold || (state_ == TrackerState::kRelocating && slow && arrived)))
+        return wrap_angle(current + 1.0);
     if (!target_known) {
         return s.v.head<2>().norm() >= config_.yaw_along_speed
                    ? heading_of(s.v.x(), s.v.y(), current, 0.3)
                    : current;
     }
     const double towards_target = heading_of(to_target.x(), to_target.y(), current, 0.3);
-    if (s.v.head<2>().norm() < config_.yaw_along_speed) return towards_target;
+    if (slow) return towards_target;
     // Along the trajectory, turned just enough that the target stays inside the camera
     // array's horizontal coverage (the depth camera then still looks roughly ahead).
     // The turn is capped so the direction of travel stays inside the depth camera's view: the

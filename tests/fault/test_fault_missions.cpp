@@ -58,6 +58,16 @@ const FaultTransition* entered(const MissionResult& r, TrackerState to, double a
     return nullptr;
 }
 
+// The state changes of a mission, for failure messages.
+std::string transitions_text(const MissionResult& r) {
+    std::string text;
+    for (const FaultTransition& t : r.faults.transitions) {
+        text += std::to_string(t.t) + " s " + to_string(t.from) + " -> " + to_string(t.to) + " (" +
+                to_string(t.reason) + ")\n";
+    }
+    return text;
+}
+
 std::uint64_t rejects(const MissionResult& r, const char* name) {
     return FaultCounted::get(r.faults.counted.detection_rejects, name);
 }
@@ -211,7 +221,10 @@ TEST(FaultMission, OdometryJumpIsReanchoredWithoutASetpointJump) {
     // A setpoint that jumped by 1.8 m would have the vehicle dash: its true speed stays a
     // walking follower's.
     EXPECT_LT(r.faults.max_speed_mps, 2.5);
-    EXPECT_EQ(entered(r, TrackerState::kEmergency), nullptr);
+    // No emergency because of the jump (the same mission without it has one ordinary
+    // collision-ahead brake for a newly seen obstacle near 4 s).
+    const FaultTransition* emergency = entered(r, TrackerState::kEmergency, f.start_s);
+    EXPECT_TRUE(emergency == nullptr || emergency->t > f.start_s + 1.0) << transitions_text(r);
     EXPECT_EQ(entered(r, TrackerState::kHold), nullptr);
     EXPECT_GT(r.tracking_rate, 0.8);
 }

@@ -119,7 +119,7 @@ TEST(Replay, FlippedByteIsACrcErrorAndThePrefixReplaysIdentically) {
 TEST(Replay, BudgetStopsRecordingWithAWarningAndThePrefixReplays) {
     const std::string path = temp_path("budget.klog");
     const RemoveOnExit remove_log{path};
-    constexpr std::uint64_t kBudget = 3u << 20;
+    constexpr std::uint64_t kBudget = 1u << 20;
     std::string warnings;
     record_mission(path, kBudget, &warnings);
     EXPECT_NE(warnings.find("byte budget"), std::string::npos) << warnings;

@@ -149,7 +149,11 @@ TEST(SimDepthCamera, IntegratedFrameMarksTheObstacleOccupied) {
     const map::BodyPose at = pose(0.05, 0.05, 1.0);
     using Map = map::RollingMap<64, 32, 20000>;
     auto map = std::make_unique<Map>();
-    ASSERT_EQ(map->init(map::MapConfig(), at.position), Status::kOk);
+    // This small camera's pixels are 4x wider than the real one's: every 2nd pixel leaves
+    // no gaps between rays at 3.5 m, every 4th would.
+    map::MapConfig map_config;
+    map_config.pixel_skip = 2;
+    ASSERT_EQ(map->init(map_config, at.position), Status::kOk);
     // Occupancy needs a few hits (log-odds): integrate four frames, 30 Hz apart.
     for (int i = 0; i < 4; ++i) {
         ASSERT_TRUE(camera.update(Timestamp::from_us(1'000'000 + 33'334 * i), at,
