@@ -52,7 +52,11 @@ TEST(WcetFixtures, PredictQpStaysWithinItsIterationCap) {
     const WorkCounter worst = r.counter("qp_iterations_max_axis");
     EXPECT_GE(worst.value, 5) << "the adversarial window must activate bounds on every axis";
     EXPECT_LE(worst.value, worst.budget);
-    EXPECT_EQ(r.counter("window").value, 30);
+    // A full window of the board's size (predict_window observations).
+    Params params;
+    std::string error;
+    ASSERT_TRUE(board_params(params, error)) << error;
+    EXPECT_EQ(r.counter("window").value, params.predict_window);
 }
 
 TEST(WcetFixtures, MapFullFrameAtMaxRange) {
