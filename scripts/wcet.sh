@@ -92,8 +92,9 @@ if ir("map") is not None and ir("predict") is not None:
 if ir("plan_cycle") is not None:
     tasks["plan"] = ("plan_cycle", ir("plan_cycle"))
 else:
-    search = max(ir("search_budget") or 0, ir("search_pool") or 0)
-    tasks["plan"] = ("max(search) + backend (corridor and checks not included)",
+    # A cycle either tracks (hybrid A*) or re-locates (grid A*), then runs the back-end.
+    search = max(ir("search_budget") or 0, ir("grid_relocate") or 0)
+    tasks["plan"] = ("max(search_budget, grid_relocate) + backend (corridor, repair and checks not included)",
                      search + (ir("backend") or 0))
 stage_task = {r["fixture"]: r["task"] for r in results}
 
@@ -187,6 +188,7 @@ w("its task's whole declared budget on the board (linear in the unit; fixed cost
 w("")
 units = [("map", "rays_cast", "rays per frame (board kMapRaysPerFrame / map_max_rays_per_frame)"),
          ("search_budget", "expansions", "search_max_expansions"),
+         ("grid_relocate", "expansions", "search_grid_max_expansions"),
          ("backend", "lbfgs_evaluations", "L-BFGS evaluations in all runs of one call")]
 w("| stage | unit | instructions per unit | " + " | ".join("fits on %s" % b["name"] for b in boards) + " |")
 w("|---|---|---:|" + "---:|" * len(boards))

@@ -113,23 +113,41 @@ void RollingMap<N, Z, R>::cast_rays(IntegrationReport& report) {
         voxels_[v].stamp = hit_code;
         ++report.voxels_hit;
     }
+    // Most steps land on voxels this frame already cleared (rays fan out from one point), so
+    // the per-step path stays short: no window test when both ends are inside (the window is
+    // convex), and no voxel write when the update leaves the value as it is (already at the
+    // free clamp).
+    const bool sensor_inside = in_window(sensor_cell_);
     for (std::size_t i = 0; i < ray_count_; ++i) {
         const bool hit = (rays_[i] & rolling_map_detail::kRayHitFlag) != 0;
         const CellIndex e = end_cell(rays_[i]);
-        bool entered = false;
-        report.ray_steps +=
-            traverse_segment(grid_, sensor_origin_, grid_.center_of(e), [&](const CellIndex& c) {
-                if (!in_window(c)) return !entered;  // the window is convex: once out, done
-                entered = true;
-                if (hit && c == e) return true;
-                const std::size_t v = voxel_index(c);
-                const std::uint8_t s = voxels_[v].stamp;
-                if (s == hit_code || s == miss_code) return true;
-                voxels_[v].stamp = miss_code;
-                set_voxel(c, v, table_.update(voxels_[v].log_odds, table_.miss));
-                ++report.voxels_missed;
-                return true;
-            });
+        const auto clear = [&](const CellIndex& c) {
+            const std::size_t v = voxel_index(c);
+            const std::uint8_t s = voxels_[v].stamp;
+            if (s == hit_code || s == miss_code) return;
+            voxels_[v].stamp = miss_code;
+            const std::int8_t old = voxels_[v].log_odds;
+            const std::int8_t updated = table_.update(old, table_.miss);
+            if (updated != old) set_voxel(c, v, updated);
+            ++report.voxels_missed;
+        };
+        const Eigen::Vector3d end_point = grid_.center_of(e);
+        if (sensor_inside && in_window(e)) {
+            report.ray_steps +=
+                traverse_segment(grid_, sensor_origin_, end_point, [&](const CellIndex& c) {
+                    if (!(hit && c == e)) clear(c);
+                    return true;
+                });
+        } else {
+            bool entered = false;
+            report.ray_steps +=
+                traverse_segment(grid_, sensor_origin_, end_point, [&](const CellIndex& c) {
+                    if (!in_window(c)) return !entered;  // the window is convex: once out, done
+                    entered = true;
+                    if (!(hit && c == e)) clear(c);
+                    return true;
+                });
+        }
         const std::uint32_t index = rays_[i] & ~rolling_map_detail::kRayHitFlag;
         (hit ? merge_hit_ : merge_clear_)[index >> 6] &= ~(std::uint64_t{1} << (index & 63u));
     }

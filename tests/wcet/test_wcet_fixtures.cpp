@@ -94,6 +94,22 @@ TEST(WcetFixtures, SearchDeadEndExhaustsTheExpansionBudget) {
     EXPECT_LE(nodes.value, nodes.budget);
 }
 
+// No path out of the room: the search runs until its node pool or its expansion budget is
+// spent, and either stops it (whichever is smaller on the board).
+TEST(WcetFixtures, GridSearchInAClosedRoomSpendsItsPoolOrBudget) {
+    const FixtureReport r = run_fixture("grid_relocate");
+    expect_within_budgets(r);
+    const WorkCounter expansions = r.counter("expansions");
+    const WorkCounter nodes = r.counter("nodes_used");
+    if (r.status == "budget_exhausted") {
+        EXPECT_EQ(expansions.value, expansions.budget);
+    } else {
+        EXPECT_EQ(r.status, "pool_exhausted");
+        EXPECT_EQ(nodes.value, nodes.budget);
+    }
+    EXPECT_GT(r.counter("path_points").value, 1) << "a partial path towards the goal";
+}
+
 TEST(WcetFixtures, BackendFillsThePiecesAndRunsOutOfIterations) {
     const FixtureReport r = run_fixture("backend");
     expect_within_budgets(r);
