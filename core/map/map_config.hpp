@@ -41,7 +41,7 @@ struct MapConfig {
     double max_range = 4.5;
     int pixel_skip = 4;
     std::size_t max_rays_per_frame = 0;  // 0: the map instantiation's capacity
-    double inflation_radius = 0.3;
+    double inflation_radius = 0.35;
     double target_mask_margin = 0.3;
     double free_bubble_radius = 1.0;
     UnknownPolicy unknown_policy = UnknownPolicy::kOccupiedNearVehicle;

@@ -19,7 +19,8 @@
     X(int, map_pixel_skip, 4, 1, 32, "use every n-th pixel of a depth image in u and v")          \
     X(int, map_max_rays_per_frame, 0, 0, 1000000,                                                 \
       "ray budget per frame after merging; 0: the board's capacity (at most that)")               \
-    X(double, map_inflation_radius, 0.3, 0.0, 1.0, "vehicle radius used for inflation, m")        \
+    X(double, map_inflation_radius, 0.35, 0.0, 1.0,                                               \
+      "inflation: vehicle radius + half a voxel diagonal + tracking margin, m")                   \
     X(double, map_target_mask_margin, 0.3, 0.0, 5.0, "margin around the target's box, m")         \
     X(double, map_free_bubble_radius, 1.0, 0.0, 5.0, "known-free sphere at take-off, m")          \
     X(int, map_unknown_policy, 2, 0, 2,                                                           \

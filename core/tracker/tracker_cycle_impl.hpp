@@ -280,7 +280,11 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
         const StandoffFuture goal(prediction, start_time, start.p,
                                   Standoff{distance, config_.standoff_height_m}, fence());
         outcome = pipeline_.plan_tracking(fenced, start, goal, candidate_, status_);
-        if (status_.search == search::SearchStatus::kStartOccupied ||
+        // A start whose point is free but from which no primitive is (the vehicle hovering at
+        // the edge of an inflated margin) is as stuck as a start inside it.
+        const bool boxed_in =
+            status_.search == search::SearchStatus::kNoPath && status_.expansions <= 1;
+        if (status_.search == search::SearchStatus::kStartOccupied || boxed_in ||
             status_.corridor == corridor::CorridorStatus::kStartBlocked)
             return status_.outcome = escape(start_time, start, fenced);
         if (outcome == PlanOutcome::kCommitted &&
