@@ -20,6 +20,15 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 
+# Sources compile in batches (one translation unit per 8 files of a target): parsing Eigen, the
+# core's templates and GoogleTest is most of each file's compile time, and CI time is build time.
+# Names at file scope must therefore be unique within a target, anonymous namespaces included.
+option(KESTREL_UNITY_BUILD "Compile each target's sources in batches" ON)
+if(KESTREL_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 find_program(KESTREL_CCACHE ccache)
 if(KESTREL_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${KESTREL_CCACHE}")

@@ -2,10 +2,12 @@
 
 #include <cmath>
 
+#include "math/constants.hpp"
+
 namespace kestrel::link {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 
 // R(ned<-enu): 180 degrees about the axis (1, 1, 0)/sqrt(2). R(flu<-frd): 180 degrees about x.
 // Both are their own inverses.

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "math/constants.hpp"
+
 namespace kestrel::search {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 
 int solve_quadratic(double c2, double c1, double c0, double roots[2]) {
     if (c2 == 0.0) {

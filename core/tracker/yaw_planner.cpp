@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "math/constants.hpp"
+
 namespace kestrel::tracker {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 }
 
 double wrap_angle(double radians) {

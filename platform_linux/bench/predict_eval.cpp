@@ -12,22 +12,23 @@
 
 namespace kestrel::bench {
 
+std::unique_ptr<predict::PredictionMethod> make_bezier(const char* name) {
+    return std::make_unique<predict::BezierRegression>(name);
+}
+void as_is(predict::PredictorConfig&) {}
+
 namespace {
 
 constexpr double kObservationPeriod = 0.05;  // 20 Hz
 constexpr std::size_t kFutureSamples = 50;   // L_f
 constexpr double kFutureStep = 0.05;         // t_s
 
-std::unique_ptr<predict::PredictionMethod> make_bezier(const char* name) {
-    return std::make_unique<predict::BezierRegression>(name);
-}
 std::unique_ptr<predict::PredictionMethod> make_chen(const char*) {
     return std::make_unique<predict::PolynomialRegression>();
 }
 std::unique_ptr<predict::PredictionMethod> make_kf(const char*) {
     return std::make_unique<predict::ConstantVelocityKalman>();
 }
-void as_is(predict::PredictorConfig&) {}
 void pinned(predict::PredictorConfig& c) { c.pin_latest = true; }
 // Chosen by `kestrel_bench predict_tune` on seeds disjoint from the benchmark's: a faster decay
 // of the observation weights (k_t 1.2 -> 0.3) is the only change that helped consistently.

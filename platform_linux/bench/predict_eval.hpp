@@ -40,6 +40,10 @@ struct MethodSpec {
 
 // bezier, bezier_pinned, chen2016, kf_cv, then Kestrel's variants.
 const std::vector<MethodSpec>& prediction_methods();
+// The Bezier regression under `name`, and the configuration edit that leaves it as it is (the
+// benchmark's and the tuner's default method).
+std::unique_ptr<predict::PredictionMethod> make_bezier(const char* name);
+void as_is(predict::PredictorConfig& config);
 
 struct MethodResult {
     double error_sum = 0.0;

@@ -23,11 +23,6 @@ struct Candidate {
     double score;  // mean error over the three noise levels
 };
 
-std::unique_ptr<predict::PredictionMethod> make_bezier(const char* name) {
-    return std::make_unique<predict::BezierRegression>(name);
-}
-void as_is(predict::PredictorConfig&) {}
-
 }  // namespace
 
 int run_predict_tune_suite(const SuiteArgs& args, nlohmann::json& rows) {

@@ -37,7 +37,7 @@ namespace {
 using Scenario = sim::TargetScenario;
 constexpr const auto& kScenarios = sim::kTargetScenarios;
 
-constexpr double kMissionSeconds = 22.0;
+constexpr double kSearchMissionSeconds = 22.0;
 constexpr double kQueryStep = 0.05;
 constexpr double kTargetClearance = 0.5;  // obstacles keep this far from the target's path
 constexpr double kArenaLimit = 9.0;       // the target path must stay inside +-this
@@ -109,7 +109,7 @@ void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
         std::vector<sim::TargetSample> samples;
         std::uint64_t seed = 5000 + static_cast<std::uint64_t>(instance);
         for (int attempt = 0;; ++attempt, seed += 100000) {
-            samples = sim::TargetMotion::generate(motion, seed, kMissionSeconds);
+            samples = sim::TargetMotion::generate(motion, seed, kSearchMissionSeconds);
             bool inside = true;
             for (const auto& s : samples) {
                 inside = inside && std::fabs(s.position.x()) < kArenaLimit &&
@@ -157,7 +157,7 @@ void run_scenario(const Scenario& scenario, int instances, BenchSearch& search,
 
         Rng rng(seed * 13 + 1);
         const double step = samples[1].t - samples[0].t;
-        for (double now = 1.0; now <= kMissionSeconds - 3.0; now += kQueryStep) {
+        for (double now = 1.0; now <= kSearchMissionSeconds - 3.0; now += kQueryStep) {
             const auto k = static_cast<std::size_t>(std::llround(now / step));
             const double lag = rng.uniform(1.5, 3.0);
             if (arc[k] < lag) continue;
@@ -286,7 +286,7 @@ int run_search_suite(const SuiteArgs& args, nlohmann::json& rows) {
         text << "search: invalid search configuration\n";
         return 1;
     }
-    text << "search: " << instances << " worlds x " << kMissionSeconds
+    text << "search: " << instances << " worlds x " << kSearchMissionSeconds
          << " s per scenario, a query every " << kQueryStep << " s; v_max " << config.max_speed
          << " a_max " << config.max_accel << " budget " << config.max_expansions
          << " expansions, pool 20000\n";

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <limits>
 
+#include "math/constants.hpp"
+
 namespace kestrel::sim {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using kestrel::math::kInf;
 
 // A convex shape for libccd: what support() needs, plus the support-call counter of the pair.
 struct CcdShape {

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <limits>
 
+#include "math/constants.hpp"
+
 namespace kestrel::sim {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.141592653589793;
+using kestrel::math::kInf;
+using kestrel::math::kPi;
 constexpr double kTwoPi = 2.0 * kPi;
 // Culling slack, far above the rounding of the quantities compared and far below anything a
 // pixel resolves: azimuths (rad), horizontal distances (m), "the camera is at the footprint"

@@ -5,10 +5,12 @@
 #include <limits>
 #include <utility>
 
+#include "math/constants.hpp"
+
 namespace kestrel::sim {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using kestrel::math::kInf;
 }  // namespace
 
 Eigen::Isometry3d SimDepthCameraConfig::default_camera_to_body() {

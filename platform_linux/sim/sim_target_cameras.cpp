@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "math/constants.hpp"
+
 namespace kestrel::sim {
 
 namespace {
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+using kestrel::math::kDegToRad;
 }  // namespace
 
 Eigen::Isometry3d optical_to_body(double yaw_rad, const Eigen::Vector3d& position) {

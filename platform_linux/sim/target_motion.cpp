@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "math/constants.hpp"
+
 namespace kestrel::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 // How quickly the walker takes up a new wanted velocity (before the acceleration clip).
 constexpr double kResponseTime = 0.25;
 }  // namespace

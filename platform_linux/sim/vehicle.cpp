@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "math/constants.hpp"
+
 namespace kestrel::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 
 // Scales the horizontal part of v down to at most `limit`; true when it had to.
 bool limit_horizontal(Eigen::Vector3d& v, double limit) {

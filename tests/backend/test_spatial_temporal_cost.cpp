@@ -11,14 +11,14 @@
 namespace kestrel::backend {
 namespace {
 
-constexpr std::size_t kPieces = 8;
+constexpr std::size_t kCostPieces = 8;
 
 struct Fixture {
-    MinimumJerkStorage<kPieces> storage;
+    MinimumJerkStorage<kCostPieces> storage;
     MinimumJerk solver{storage.buffers()};
-    Eigen::Vector3d q[kPieces], gq[kPieces];
-    double t[kPieces], gt[kPieces];
-    Eigen::AlignedBox3d boxes[kPieces];
+    Eigen::Vector3d q[kCostPieces], gq[kCostPieces];
+    double t[kCostPieces], gt[kCostPieces];
+    Eigen::AlignedBox3d boxes[kCostPieces];
     traj::KinematicState start, end;
     SpatialTemporalCost make(const CostWeights& w) {
         return SpatialTemporalCost(solver, CostBuffers{q, t, gq, gt}, w);
@@ -108,7 +108,7 @@ TEST(SpatialTemporalCost, GradientMatchesCentralDifferences) {
     int active_accel = 0;
     int active_corridor = 0;
     for (int trial = 0; trial < 40; ++trial) {
-        const std::size_t m = 1 + static_cast<std::size_t>(rng.below(kPieces));
+        const std::size_t m = 1 + static_cast<std::size_t>(rng.below(kCostPieces));
         Eigen::Vector3d centre = Eigen::Vector3d::Zero();
         for (std::size_t i = 0; i < m; ++i) {
             const Eigen::Vector3d half(rng.uniform(0.5, 1.5), rng.uniform(0.5, 1.5),
@@ -133,9 +133,9 @@ TEST(SpatialTemporalCost, GradientMatchesCentralDifferences) {
         SpatialTemporalCost cost = f->make(w);
         cost.set_problem(f->start, f->end, f->boxes, m);
         const std::size_t n = cost.dimension();
-        double x[4 * kPieces];
-        double g[4 * kPieces];
-        double scratch[4 * kPieces];
+        double x[4 * kCostPieces];
+        double g[4 * kCostPieces];
+        double scratch[4 * kCostPieces];
         for (std::size_t i = 0; i + 1 < m; ++i) {
             const Eigen::AlignedBox3d overlap = f->boxes[i].intersection(f->boxes[i + 1]);
             for (int d = 0; d < 3; ++d) {

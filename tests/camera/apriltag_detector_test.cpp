@@ -7,12 +7,13 @@
 #include <cmath>
 #include <vector>
 
+#include "math/constants.hpp"
 #include "tag_render.hpp"
 
 namespace kestrel::camera {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using kestrel::math::kDegToRad;
 
 struct PoseCase {
     Eigen::Vector3d position;
@@ -28,9 +29,9 @@ TEST(AprilTagDetector, RoundTripAtTwoMetresWithinOneCentimetre) {
     scene.tag_size_m = config.tag_size_m;
     const PoseCase cases[] = {
         {{0.0, 0.0, 2.0}, 0.0, 0.0, 0.0},
-        {{0.3, -0.2, 2.0}, 20 * kDeg, -25 * kDeg, 30 * kDeg},
-        {{-0.5, 0.3, 2.0}, -30 * kDeg, 10 * kDeg, 120 * kDeg},
-        {{0.1, 0.4, 2.0}, 0.0, 40 * kDeg, -90 * kDeg},
+        {{0.3, -0.2, 2.0}, 20 * kDegToRad, -25 * kDegToRad, 30 * kDegToRad},
+        {{-0.5, 0.3, 2.0}, -30 * kDegToRad, 10 * kDegToRad, 120 * kDegToRad},
+        {{0.1, 0.4, 2.0}, 0.0, 40 * kDegToRad, -90 * kDegToRad},
     };
     std::vector<TagDetection> found;
     for (const PoseCase& c : cases) {
@@ -41,7 +42,7 @@ TEST(AprilTagDetector, RoundTripAtTwoMetresWithinOneCentimetre) {
         EXPECT_EQ(found[0].tag_id, 7);
         EXPECT_LT((found[0].position - c.position).norm(), 0.01) << found[0].position.transpose();
         const Eigen::Quaterniond truth(scene.tag_to_camera.linear());
-        EXPECT_LT(truth.angularDistance(found[0].orientation), 3.0 * kDeg);
+        EXPECT_LT(truth.angularDistance(found[0].orientation), 3.0 * kDegToRad);
     }
     EXPECT_EQ(detector.counters().frames, 4u);
     EXPECT_EQ(detector.counters().detections, 4u);
@@ -71,7 +72,7 @@ TEST(AprilTagDetector, NoTagGivesNoDetection) {
 TEST(AprilTagDetector, HalfCoveredTagGivesNoDetection) {
     AprilTagDetector detector(AprilTagConfig{});
     test::TagScene scene;
-    scene.tag_to_camera = test::tag_pose({0.0, 0.0, 1.5}, 0.0, 10 * kDeg, 0.0);
+    scene.tag_to_camera = test::tag_pose({0.0, 0.0, 1.5}, 0.0, 10 * kDegToRad, 0.0);
     std::vector<TagDetection> found;
     ASSERT_EQ(detector.detect(test::render_tag_scene(scene).view(), scene.intrinsics, found), 1u)
         << "the uncovered tag must be seen, or the test proves nothing";

@@ -11,13 +11,14 @@
 
 #include "alloc_guard.hpp"
 #include "base/static_vector.hpp"
+#include "math/constants.hpp"
 #include "platform_linux/camera/synthetic_frame_source.hpp"
 #include "tag_render.hpp"
 
 namespace kestrel::camera {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using kestrel::math::kDegToRad;
 
 // Optical frame (z forward, x right, y down) of a camera looking along body x rotated by
 // `yaw` about body z (FLU), at `position` in the body frame.
@@ -44,7 +45,7 @@ void drain_until_ended(const CameraArray& cameras, PollFn&& poll) {
 }
 
 TEST(CameraArray, DetectionInCameraTwoMapsToTheRightBodyPointThreaded) {
-    const double yaws[3] = {60 * kDeg, 0.0, -60 * kDeg};
+    const double yaws[3] = {60 * kDegToRad, 0.0, -60 * kDegToRad};
     CameraArrayConfig config;
     config.detector.tag_size_m = 0.16;
     config.target_tag_id = 3;
@@ -55,7 +56,7 @@ TEST(CameraArray, DetectionInCameraTwoMapsToTheRightBodyPointThreaded) {
 
     // The tag 2 m ahead of camera 2 (yawed -60 deg, to the right), facing it.
     const Eigen::Isometry3d cam2_to_body = optical_to_body(yaws[2], {0.05, -0.03, 0.1});
-    scene.tag_to_camera = test::tag_pose({0.2, -0.1, 2.0}, 0.0, 15 * kDeg, 0.0);
+    scene.tag_to_camera = test::tag_pose({0.2, -0.1, 2.0}, 0.0, 15 * kDegToRad, 0.0);
     const Eigen::Vector3d body_truth = cam2_to_body * scene.tag_to_camera.translation();
     const test::RenderedImage with_tag = test::render_tag_scene(scene);
     scene.draw_tag = false;

@@ -6,11 +6,12 @@
 #include <cmath>
 
 #include "base/rng.hpp"
+#include "math/constants.hpp"
 
 namespace kestrel::link {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 
 TEST(LinkFrames, WorldAndBodyVectors) {
     // 1 m east, 2 m north, 3 m up = 2 m north, 1 m east, 3 m "down" negative.

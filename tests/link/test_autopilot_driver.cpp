@@ -12,6 +12,7 @@
 #include "link/frames.hpp"
 #include "link/link_config.hpp"
 #include "link_test_support.hpp"
+#include "math/constants.hpp"
 
 namespace kestrel::link {
 namespace {
@@ -20,7 +21,7 @@ using hal::AutopilotCommand;
 using hal::FlightMode;
 constexpr std::size_t kUartBytes = 16384;
 constexpr Duration kTick = Duration::from_ms(5);  // the 200 Hz link task
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 
 struct Rig {
     explicit Rig(AutopilotType type = AutopilotType::kPx4,

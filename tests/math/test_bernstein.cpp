@@ -7,22 +7,16 @@
 #include <cmath>
 #include <limits>
 
+#include "eigen_no_malloc.hpp"
 #include "math/bernstein.hpp"
+#include "math/constants.hpp"
 
 namespace kestrel::math {
 namespace {
 
 // Fails the test (via Eigen's assert) if anything in scope allocates on the heap.
-class NoMallocScope {
-  public:
-    NoMallocScope() { Eigen::internal::set_is_malloc_allowed(false); }
-    ~NoMallocScope() { Eigen::internal::set_is_malloc_allowed(true); }
-    NoMallocScope(const NoMallocScope&) = delete;
-    NoMallocScope& operator=(const NoMallocScope&) = delete;
-};
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using kestrel::math::kInf;
+using kestrel::math::kNaN;
 // Parameters inside, at the ends of, and outside [0, 1] (extrapolation up to s ~ 2.7).
 constexpr double kParameters[] = {-1.3, -0.2, 0.0, 0.25, 0.5, 0.9, 1.0, 1.7, 2.72};
 
@@ -46,7 +40,7 @@ TEST(Binomial, MatchesFactorialFormula) {
 }
 
 TEST(Bernstein, PartitionOfUnityAndDerivativesSumToZero) {
-    NoMallocScope no_malloc;
+    test::EigenNoMallocScope no_malloc;
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         for (double s : kParameters) {
             for (int k = 0; k <= 3; ++k) {
@@ -157,7 +151,7 @@ TEST(Bernstein, InvalidArgumentsRejectedAndOutputUntouched) {
 }
 
 TEST(Bernstein, TimeRowIsScaledParameterRow) {
-    NoMallocScope no_malloc;
+    test::EigenNoMallocScope no_malloc;
     const double start = 0.4;
     const double duration = 1.45;
     for (int n = 0; n <= kMaxBezierDegree; ++n) {

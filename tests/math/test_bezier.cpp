@@ -9,20 +9,14 @@
 #include <limits>
 #include <random>
 
+#include "eigen_no_malloc.hpp"
 #include "math/bezier.hpp"
+#include "math/constants.hpp"
 
 namespace kestrel::math {
 namespace {
 
-class NoMallocScope {
-  public:
-    NoMallocScope() { Eigen::internal::set_is_malloc_allowed(false); }
-    ~NoMallocScope() { Eigen::internal::set_is_malloc_allowed(true); }
-    NoMallocScope(const NoMallocScope&) = delete;
-    NoMallocScope& operator=(const NoMallocScope&) = delete;
-};
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using kestrel::math::kNaN;
 constexpr double kStartTime = 0.3;
 constexpr double kDuration = 1.45;
 // Times before, inside and after the span (up to 2.5 s past the end, s ~ 2.7).
@@ -85,7 +79,7 @@ TEST(BezierCurve, DefaultIsZeroConstant) {
 }
 
 TEST(BezierCurve, EndpointInterpolationAndTangents) {
-    NoMallocScope no_malloc;
+    test::EigenNoMallocScope no_malloc;
     for (int n = 1; n <= kMaxBezierDegree; ++n) {
         const BezierCurve3 curve = make_curve(n, 100u + static_cast<unsigned>(n));
         const auto& c = curve.control_points();
@@ -132,7 +126,7 @@ TEST(BezierCurve, DerivativesMatchCentralDifferences) {
 }
 
 TEST(BezierCurve, DerivativesMatchHodographCurves) {
-    NoMallocScope no_malloc;
+    test::EigenNoMallocScope no_malloc;
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         const BezierCurve3 curve = make_curve(n, 400u + static_cast<unsigned>(n));
         const BezierCurve3 velocity_curve = curve.velocity_curve();
@@ -255,7 +249,7 @@ TEST(BezierCurve, InvalidInputsRejectedAndOutputUntouched) {
 }
 
 TEST(BezierCurve, CreateAcceptsFixedAndBoundedMatricesWithoutHeap) {
-    NoMallocScope no_malloc;
+    test::EigenNoMallocScope no_malloc;
     const Eigen::Matrix<double, 8, 3> points = Eigen::Matrix<double, 8, 3>::Constant(0.5);
     BezierCurve3 curve;
     ASSERT_EQ(BezierCurve3::create(-2.0, 0.5, points, &curve), MathStatus::kOk);

@@ -9,23 +9,17 @@
 #include <limits>
 #include <random>
 
+#include "eigen_no_malloc.hpp"
 #include "math/bezier.hpp"
+#include "math/constants.hpp"
 #include "math/polynomial_gram.hpp"
 
 namespace kestrel::math {
 namespace {
 
-class NoMallocScope {
-  public:
-    NoMallocScope() { Eigen::internal::set_is_malloc_allowed(false); }
-    ~NoMallocScope() { Eigen::internal::set_is_malloc_allowed(true); }
-    NoMallocScope(const NoMallocScope&) = delete;
-    NoMallocScope& operator=(const NoMallocScope&) = delete;
-};
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kStartTime = 0.3;
-constexpr double kDuration = 1.45;
+using kestrel::math::kNaN;
+constexpr double kGramStart = 0.3;
+constexpr double kGramDuration = 1.45;
 // Entry-wise tolerance relative to the largest entry of the reference matrix.
 constexpr double kRelativeTolerance = 1e-10;
 
@@ -99,12 +93,12 @@ struct Interval {
 // Span, sub-interval, past the span (the predictor's extrapolation case), straddling both ends,
 // and entirely after / before the span.
 const Interval kBezierIntervals[] = {
-    {kStartTime, kStartTime + kDuration, "span"},
-    {kStartTime + 0.2 * kDuration, kStartTime + 0.7 * kDuration, "sub"},
-    {kStartTime, kStartTime + kDuration + 2.5, "past"},
-    {kStartTime - 0.8, kStartTime + kDuration + 1.0, "straddle"},
-    {kStartTime + kDuration + 0.5, kStartTime + kDuration + 2.5, "after"},
-    {kStartTime - 1.2, kStartTime - 0.1, "before"},
+    {kGramStart, kGramStart + kGramDuration, "span"},
+    {kGramStart + 0.2 * kGramDuration, kGramStart + 0.7 * kGramDuration, "sub"},
+    {kGramStart, kGramStart + kGramDuration + 2.5, "past"},
+    {kGramStart - 0.8, kGramStart + kGramDuration + 1.0, "straddle"},
+    {kGramStart + kGramDuration + 0.5, kGramStart + kGramDuration + 2.5, "after"},
+    {kGramStart - 1.2, kGramStart - 0.1, "before"},
 };
 
 // Baseline uses times relative to the newest observation: ranges <= 0, mixed and positive.
@@ -152,15 +146,15 @@ TEST(BezierGram, MatchesQuadratureOnAllIntervals) {
             for (int k = 0; k <= 3; ++k) {
                 BoundedMatrix gram;
                 {
-                    NoMallocScope no_malloc;
-                    ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, interval.begin,
+                    test::EigenNoMallocScope no_malloc;
+                    ASSERT_EQ(bezier_gram_matrix(n, kGramStart, kGramDuration, interval.begin,
                                                  interval.end, k, &gram),
                               MathStatus::kOk);
                 }
                 const BoundedMatrix reference = quadrature().outer_product_integral(
                     interval.begin, interval.end, n + 1, [n, k](double t) {
                         BasisRow row;
-                        EXPECT_EQ(bezier_basis_row(n, kStartTime, kDuration, t, k, &row),
+                        EXPECT_EQ(bezier_basis_row(n, kGramStart, kGramDuration, t, k, &row),
                                   MathStatus::kOk);
                         return row;
                     });
@@ -180,12 +174,13 @@ TEST(BezierGram, QuadraticFormIsIntegralOfSquaredDerivative) {
             control(i) = distribution(generator);
         }
         BezierCurve1 curve;
-        ASSERT_EQ(BezierCurve1::create(kStartTime, kDuration, control, &curve), MathStatus::kOk);
+        ASSERT_EQ(BezierCurve1::create(kGramStart, kGramDuration, control, &curve),
+                  MathStatus::kOk);
         for (const Interval& interval : kBezierIntervals) {
             for (int k = 0; k <= 3; ++k) {
                 BoundedMatrix gram;
-                ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, interval.begin, interval.end,
-                                             k, &gram),
+                ASSERT_EQ(bezier_gram_matrix(n, kGramStart, kGramDuration, interval.begin,
+                                             interval.end, k, &gram),
                           MathStatus::kOk);
                 const double form = control.dot(gram * control);
                 const double integral =
@@ -207,13 +202,13 @@ TEST(BezierGram, MatchesClosedFormsOnSpan) {
     // integral_0^1 b_n^i b_n^j ds = C(n,i) C(n,j) / ((2n+1) C(2n, i+j)).
     for (int n = 0; n <= kMaxBezierDegree; ++n) {
         BoundedMatrix gram;
-        ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, kStartTime, kStartTime + kDuration,
-                                     0, &gram),
+        ASSERT_EQ(bezier_gram_matrix(n, kGramStart, kGramDuration, kGramStart,
+                                     kGramStart + kGramDuration, 0, &gram),
                   MathStatus::kOk);
         BoundedMatrix expected(n + 1, n + 1);
         for (int i = 0; i <= n; ++i) {
             for (int j = 0; j <= n; ++j) {
-                expected(i, j) = kDuration * binomial_coefficient(n, i) *
+                expected(i, j) = kGramDuration * binomial_coefficient(n, i) *
                                  binomial_coefficient(n, j) /
                                  ((2.0 * n + 1.0) * binomial_coefficient(2 * n, i + j));
             }
@@ -223,27 +218,28 @@ TEST(BezierGram, MatchesClosedFormsOnSpan) {
     // Linear curve: velocity (c1 - c0)/T is constant, so Q1 = (b - a)/T^2 [[1, -1], [-1, 1]]
     // on any interval, including one well past the span.
     BoundedMatrix gram;
-    ASSERT_EQ(bezier_gram_matrix(1, kStartTime, kDuration, 5.0, 8.5, 1, &gram), MathStatus::kOk);
-    const double value = 3.5 / (kDuration * kDuration);
+    ASSERT_EQ(bezier_gram_matrix(1, kGramStart, kGramDuration, 5.0, 8.5, 1, &gram),
+              MathStatus::kOk);
+    const double value = 3.5 / (kGramDuration * kGramDuration);
     EXPECT_NEAR(gram(0, 0), value, 1e-14 * value);
     EXPECT_NEAR(gram(0, 1), -value, 1e-14 * value);
     EXPECT_NEAR(gram(1, 1), value, 1e-14 * value);
 }
 
 TEST(BezierGram, AdditiveOverAdjacentIntervals) {
-    const double a = kStartTime - 0.4;
-    const double b = kStartTime + 0.6 * kDuration;
-    const double c = kStartTime + kDuration + 2.5;
+    const double a = kGramStart - 0.4;
+    const double b = kGramStart + 0.6 * kGramDuration;
+    const double c = kGramStart + kGramDuration + 2.5;
     for (int n = 1; n <= kMaxBezierDegree; ++n) {
         for (int k = 0; k <= 3; ++k) {
             BoundedMatrix whole;
             BoundedMatrix left;
             BoundedMatrix right;
-            ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, a, c, k, &whole),
+            ASSERT_EQ(bezier_gram_matrix(n, kGramStart, kGramDuration, a, c, k, &whole),
                       MathStatus::kOk);
-            ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, a, b, k, &left),
+            ASSERT_EQ(bezier_gram_matrix(n, kGramStart, kGramDuration, a, b, k, &left),
                       MathStatus::kOk);
-            ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, b, c, k, &right),
+            ASSERT_EQ(bezier_gram_matrix(n, kGramStart, kGramDuration, b, c, k, &right),
                       MathStatus::kOk);
             expect_matrix_near(left + right, whole, "additivity", n, k);
         }
@@ -261,8 +257,8 @@ TEST(BezierGram, LowDegreePolynomialsAreInNullSpace) {
         }
         for (int k = 1; k <= 3; ++k) {
             BoundedMatrix gram;
-            ASSERT_EQ(bezier_gram_matrix(n, kStartTime, kDuration, kStartTime,
-                                         kStartTime + kDuration + 2.5, k, &gram),
+            ASSERT_EQ(bezier_gram_matrix(n, kGramStart, kGramDuration, kGramStart,
+                                         kGramStart + kGramDuration + 2.5, k, &gram),
                       MathStatus::kOk);
             const double tolerance = 1e-12 * max_abs(gram) * (n + 1) * 2.5;
             EXPECT_LE((gram * constant).cwiseAbs().maxCoeff(), tolerance) << n << " " << k;
@@ -338,7 +334,7 @@ TEST(MonomialGram, MatchesQuadratureOnAllIntervals) {
                 for (int k = 0; k <= 3; ++k) {
                     BoundedMatrix gram;
                     {
-                        NoMallocScope no_malloc;
+                        test::EigenNoMallocScope no_malloc;
                         ASSERT_EQ(monomial_gram_matrix(n, reference_time, interval.begin,
                                                        interval.end, k, &gram),
                                   MathStatus::kOk);

@@ -22,7 +22,9 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
+#include "math/constants.hpp"
 #include "qp/dense_qp.hpp"
+#include "qp_test_tolerances.hpp"
 
 #ifndef KESTREL_TEST_DATA_DIR
 #error "KESTREL_TEST_DATA_DIR must name the directory holding qp_fixtures.txt"
@@ -37,13 +39,13 @@ using kestrel::qp::QpOptions;
 using kestrel::qp::QpStatus;
 
 using Solver = DenseQp<12, 8, 32>;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using kestrel::math::kNaN;
 
 // Tolerances against the oracle: x is unique (H positive definite), multipliers may not be.
-constexpr double kObjectiveTolerance = 1e-8;   // |dobj| <= tol (1 + |obj|)
-constexpr double kSolutionTolerance = 1e-6;    // |dx|inf <= tol (1 + |x|inf)
-constexpr double kKktTolerance = 1e-9;         // every relative KKT residual
-constexpr double kSameAnswerTolerance = 1e-9;  // warm vs cold start, |dx|inf / (1 + |x|inf)
+constexpr double kObjectiveTolerance = 1e-8;  // |dobj| <= tol (1 + |obj|)
+constexpr double kSolutionTolerance = 1e-6;   // |dx|inf <= tol (1 + |x|inf)
+using kestrel::qp::test::kKktTolerance;
+using kestrel::qp::test::kSameAnswerTolerance;
 
 struct Fixture {
     std::string name, kind, group, oracle, expect;

@@ -19,6 +19,7 @@
 
 #include "alloc_guard.hpp"
 #include "qp/dense_qp.hpp"
+#include "qp_test_tolerances.hpp"
 
 namespace {
 
@@ -30,8 +31,8 @@ using kestrel::qp::QpStatus;
 
 using Solver = DenseQp<12, 8, 32>;
 constexpr int kMaxIneq = 32;
-constexpr double kKktTolerance = 1e-9;
-constexpr double kSameAnswerTolerance = 1e-9;
+using kestrel::qp::test::kKktTolerance;
+using kestrel::qp::test::kSameAnswerTolerance;
 
 // Portable deterministic generator (std distributions differ between standard libraries).
 class SplitMix {

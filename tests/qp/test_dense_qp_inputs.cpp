@@ -11,7 +11,9 @@
 #include <limits>
 
 #include "alloc_guard.hpp"
+#include "math/constants.hpp"
 #include "qp/dense_qp.hpp"
+#include "qp_test_tolerances.hpp"
 
 namespace {
 
@@ -19,9 +21,9 @@ using kestrel::qp::DenseQp;
 using kestrel::qp::QpOptions;
 using kestrel::qp::QpStatus;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kKktTolerance = 1e-9;
+using kestrel::math::kInf;
+using kestrel::math::kNaN;
+using kestrel::qp::test::kKktTolerance;
 
 struct SmallProblem {
     Eigen::Matrix3d H = (Eigen::Matrix3d() << 4, 1, 0, 1, 3, 0, 0, 0, 2).finished();

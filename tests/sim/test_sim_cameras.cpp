@@ -4,16 +4,10 @@
 
 #include "base/static_vector.hpp"
 #include "platform_linux/sim/sim_target_cameras.hpp"
+#include "sim_test_poses.hpp"
 
 namespace kestrel::sim {
 namespace {
-
-map::BodyPose pose(double x, double y, double z, double yaw = 0.0) {
-    map::BodyPose p;
-    p.position = Eigen::Vector3d(x, y, z);
-    p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-    return p;
-}
 
 SimTargetCamerasConfig noiseless() {
     SimTargetCamerasConfig c;
@@ -24,7 +18,7 @@ SimTargetCamerasConfig noiseless() {
 TEST(SimTargetCameras, FieldOfViewAndRangeChooseTheCamera) {
     const World world(WorldConfig{}, {});
     const SimTargetCameras cams(world, noiseless());
-    const map::BodyPose at = pose(0, 0, 1);
+    const map::BodyPose at = level_pose(0, 0, 1);
     const double deg = 3.14159265358979 / 180.0;
     const auto dir = [&](double yaw_deg, double dist, double dz = 0.0) {
         return Eigen::Vector3d(dist * std::cos(yaw_deg * deg), dist * std::sin(yaw_deg * deg),
@@ -62,8 +56,8 @@ TEST(SimTargetCameras, OcclusionHidesTheTarget) {
     pillar.z_max = 3.0;
     const World world(WorldConfig{}, {pillar});
     const SimTargetCameras cams(world, noiseless());
-    EXPECT_FALSE(cams.sees(1, pose(0, 0, 1), Eigen::Vector3d(5, 0, 1)));
-    EXPECT_TRUE(cams.sees(1, pose(0, 0, 1), Eigen::Vector3d(5, 1, 1)));
+    EXPECT_FALSE(cams.sees(1, level_pose(0, 0, 1), Eigen::Vector3d(5, 0, 1)));
+    EXPECT_TRUE(cams.sees(1, level_pose(0, 0, 1), Eigen::Vector3d(5, 1, 1)));
 }
 
 TEST(SimTargetCameras, DetectionsArriveAfterTheLatencyStampedAtExposure) {
@@ -71,23 +65,23 @@ TEST(SimTargetCameras, DetectionsArriveAfterTheLatencyStampedAtExposure) {
     SimTargetCameras cams(world, noiseless());
     StaticVector<hal::TargetDetection, 8> out;
     const Eigen::Vector3d target(4, 0, 1);
-    cams.update(Timestamp::from_us(1'000'000), pose(0, 0, 1), target);
+    cams.update(Timestamp::from_us(1'000'000), level_pose(0, 0, 1), target);
     EXPECT_EQ(cams.poll(out), 0u);  // 30 ms latency
-    cams.update(Timestamp::from_us(1'029'000), pose(0, 0, 1), target);
+    cams.update(Timestamp::from_us(1'029'000), level_pose(0, 0, 1), target);
     EXPECT_EQ(cams.poll(out), 0u);
-    cams.update(Timestamp::from_us(1'030'000), pose(0, 0, 1), target);
+    cams.update(Timestamp::from_us(1'030'000), level_pose(0, 0, 1), target);
     ASSERT_EQ(cams.poll(out), 1u);
     EXPECT_EQ(out[0].stamp, Timestamp::from_us(1'000'000));
     EXPECT_EQ(out[0].camera_id, 1);
     // Optical frame: the target 4 m ahead is on the optical axis.
     EXPECT_NEAR((out[0].position - Eigen::Vector3d(0, 0, 4)).norm(), 0.0, 1e-12);
     // 20 Hz: the next exposure is at 1.05 s.
-    cams.update(Timestamp::from_us(1'049'000), pose(0, 0, 1), target);
+    cams.update(Timestamp::from_us(1'049'000), level_pose(0, 0, 1), target);
     EXPECT_EQ(cams.counters().exposures, 1u);
-    cams.update(Timestamp::from_us(1'050'000), pose(0, 0, 1), target);
+    cams.update(Timestamp::from_us(1'050'000), level_pose(0, 0, 1), target);
     EXPECT_EQ(cams.counters().exposures, 2u);
     // Time going backwards is rejected.
-    cams.update(Timestamp::from_us(1'000'000), pose(0, 0, 1), target);
+    cams.update(Timestamp::from_us(1'000'000), level_pose(0, 0, 1), target);
     EXPECT_EQ(cams.counters().rejected_updates, 1u);
 }
 
@@ -103,7 +97,7 @@ TEST(SimTargetCameras, NoiseStatisticsAndDropOut) {
     int n = 0;
     const int exposures = 4000;
     for (int i = 0; i < exposures; ++i) {
-        cams.update(Timestamp::from_us(50'000 * i), pose(0, 0, 1), target);
+        cams.update(Timestamp::from_us(50'000 * i), level_pose(0, 0, 1), target);
         out.clear();
         cams.poll(out);
         for (const auto& d : out) {
@@ -124,8 +118,8 @@ TEST(SimTargetCameras, NoiseStatisticsAndDropOut) {
     SimTargetCameras first(world, config);
     for (int i = 0; i < 20; ++i) {
         StaticVector<hal::TargetDetection, 4> a, b;
-        again.update(Timestamp::from_us(50'000 * i), pose(0, 0, 1), target);
-        first.update(Timestamp::from_us(50'000 * i), pose(0, 0, 1), target);
+        again.update(Timestamp::from_us(50'000 * i), level_pose(0, 0, 1), target);
+        first.update(Timestamp::from_us(50'000 * i), level_pose(0, 0, 1), target);
         ASSERT_EQ(again.poll(a), first.poll(b));
         for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].position, b[k].position);
     }
@@ -138,7 +132,7 @@ TEST(SimTargetCameras, PollRespectsTheOutputCapacity) {
     SimTargetCameras cams(world, config);
     const Eigen::Vector3d in_overlap(4 * std::cos(0.5), 4 * std::sin(0.5), 1);  // ~29 deg
     for (int i = 0; i < 3; ++i) {
-        cams.update(Timestamp::from_us(50'000 * i), pose(0, 0, 1), in_overlap);
+        cams.update(Timestamp::from_us(50'000 * i), level_pose(0, 0, 1), in_overlap);
     }
     EXPECT_EQ(cams.pending(), 6u);  // two cameras see it
     StaticVector<hal::TargetDetection, 4> out;

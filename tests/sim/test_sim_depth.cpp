@@ -8,16 +8,10 @@
 #include "base/rng.hpp"
 #include "map/rolling_map.hpp"
 #include "platform_linux/sim/sim_depth_camera.hpp"
+#include "sim_test_poses.hpp"
 
 namespace kestrel::sim {
 namespace {
-
-map::BodyPose pose(double x, double y, double z, double yaw = 0.0) {
-    map::BodyPose p;
-    p.position = Eigen::Vector3d(x, y, z);
-    p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-    return p;
-}
 
 Obstacle wall_at(double x) {  // a face at `x`, facing -x, wider and taller than the view
     Obstacle o;
@@ -39,7 +33,7 @@ std::vector<std::uint16_t> render(SimDepthCamera& camera, const map::BodyPose& a
 TEST(SimDepthCamera, WallAndGroundGiveTheirDepthInEveryRenderedPixel) {
     const World world(WorldConfig{}, {wall_at(3.0)});
     SimDepthCamera camera(world, SimDepthCameraConfig{});
-    const auto image = render(camera, pose(0, 0, 1));
+    const auto image = render(camera, level_pose(0, 0, 1));
     const SimDepthCameraConfig& c = camera.config();
     int wall = 0, ground = 0;
     for (int v = 0; v < c.height; ++v) {
@@ -72,7 +66,7 @@ TEST(SimDepthCamera, CylinderSilhouetteNearAndFar) {
     const World world(WorldConfig{}, {pillar});
     SimDepthCameraConfig config;
     SimDepthCamera camera(world, config);
-    const auto image = render(camera, pose(0, 0, 1));
+    const auto image = render(camera, level_pose(0, 0, 1));
     const int v = 240;                                // b ~ 0: no ground within range
     const double edge = 0.5 / std::sqrt(9.0 - 0.25);  // tangent of the silhouette's half angle
     for (int u = 0; u < config.width; u += 2) {
@@ -87,20 +81,20 @@ TEST(SimDepthCamera, CylinderSilhouetteNearAndFar) {
     }
     EXPECT_EQ(image[static_cast<std::size_t>(v * config.width + 320)], 2500);
     // Too near: inside the blind zone readings are 0.
-    const auto near = render(camera, pose(2.4, 0, 1));
+    const auto near = render(camera, level_pose(2.4, 0, 1));
     EXPECT_EQ(near[static_cast<std::size_t>(v * config.width + 320)], 0);
     EXPECT_GT(camera.counters().too_near, 0u);
     // Sky as no return.
     config.no_return_depth_m = 0.0;
     SimDepthCamera sky(world, config);
-    EXPECT_EQ(render(sky, pose(0, 0, 1))[static_cast<std::size_t>(v * config.width)], 0);
+    EXPECT_EQ(render(sky, level_pose(0, 0, 1))[static_cast<std::size_t>(v * config.width)], 0);
 }
 
 TEST(SimDepthCamera, TheTargetAppearsAsAPersonSizedCylinder) {
     const World world(WorldConfig{}, {});
     SimDepthCamera camera(world, SimDepthCameraConfig{});
     const Eigen::Vector3d target(2, 0, 1.2);
-    const auto image = render(camera, pose(0, 0, 1, 0.0), &target);
+    const auto image = render(camera, level_pose(0, 0, 1, 0.0), &target);
     const auto centre = static_cast<std::size_t>(240 * 640 + 320);
     EXPECT_EQ(image[centre], 1750);  // 2 m minus the 0.25 m radius, on the axis
     EXPECT_GT(camera.counters().hits_target, 100u);
@@ -108,7 +102,7 @@ TEST(SimDepthCamera, TheTargetAppearsAsAPersonSizedCylinder) {
     const int v_top = static_cast<int>(std::floor(241.1 - 0.8 / 1.75 * 385.3));
     EXPECT_EQ(image[static_cast<std::size_t>((v_top + 4) / 2 * 2 * 640 + 320)], 1750);
     EXPECT_EQ(image[static_cast<std::size_t>((v_top - 4) / 2 * 2 * 640 + 320)], 5000);
-    const auto without = render(camera, pose(0, 0, 1), nullptr);
+    const auto without = render(camera, level_pose(0, 0, 1), nullptr);
     EXPECT_EQ(without[centre], 5000);
 }
 
@@ -119,17 +113,17 @@ TEST(SimDepthCamera, FramesAt30HzThroughPoll) {
     SimDepthCamera camera(world, config);
     map::DepthFrame frame;
     const Eigen::Vector3d target(50, 50, 1);  // out of view
-    EXPECT_TRUE(camera.update(Timestamp::from_us(0), pose(0, 0, 1), target));
+    EXPECT_TRUE(camera.update(Timestamp::from_us(0), level_pose(0, 0, 1), target));
     EXPECT_FALSE(camera.poll(frame));  // latency
-    EXPECT_FALSE(camera.update(Timestamp::from_us(10'000), pose(0, 0, 1), target));
+    EXPECT_FALSE(camera.update(Timestamp::from_us(10'000), level_pose(0, 0, 1), target));
     ASSERT_TRUE(camera.poll(frame));
     EXPECT_EQ(frame.stamp, Timestamp::from_us(0));
     EXPECT_EQ(frame.width, 640);
     EXPECT_EQ(frame.height, 480);
     EXPECT_EQ(frame.depth_mm[240 * 640 + 320], 3000);
     EXPECT_FALSE(camera.poll(frame));
-    EXPECT_FALSE(camera.update(Timestamp::from_us(33'000), pose(0, 0, 1), target));
-    EXPECT_TRUE(camera.update(Timestamp::from_us(33'333), pose(0, 0, 1), target));
+    EXPECT_FALSE(camera.update(Timestamp::from_us(33'000), level_pose(0, 0, 1), target));
+    EXPECT_TRUE(camera.update(Timestamp::from_us(33'333), level_pose(0, 0, 1), target));
     EXPECT_EQ(camera.counters().frames, 2u);
     EXPECT_TRUE((camera.extrinsic().linear() * Eigen::Vector3d::UnitZ())
                     .isApprox(Eigen::Vector3d::UnitX()));
@@ -146,7 +140,7 @@ TEST(SimDepthCamera, IntegratedFrameMarksTheObstacleOccupied) {
     config.height = 120;
     config.intrinsics = map::PinholeIntrinsics{96.0, 96.0, 79.5, 59.5};
     SimDepthCamera camera(world, config);
-    const map::BodyPose at = pose(0.05, 0.05, 1.0);
+    const map::BodyPose at = level_pose(0.05, 0.05, 1.0);
     using Map = map::RollingMap<64, 32, 20000>;
     auto map = std::make_unique<Map>();
     // This small camera's pixels are 4x wider than the real one's: every 2nd pixel leaves

@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "math/constants.hpp"
 #include "platform_linux/sim/vehicle.hpp"
 
 namespace kestrel::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 
 // Armed and hovering at `p`, settled for a second.
 Vehicle hovering(const VehicleParams& params, const Eigen::Vector3d& p) {

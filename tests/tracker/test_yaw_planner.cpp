@@ -2,12 +2,13 @@
 
 #include <cmath>
 
+#include "math/constants.hpp"
 #include "tracker/yaw_planner.hpp"
 
 namespace kestrel::tracker {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using kestrel::math::kPi;
 
 TEST(YawPlanner, WrapsAnglesIntoOneTurn) {
     EXPECT_NEAR(wrap_angle(3.0 * kPi), kPi, 1e-12);

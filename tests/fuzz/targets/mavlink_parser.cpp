@@ -20,7 +20,7 @@
 namespace kestrel::fuzz {
 namespace {
 
-constexpr const char* kName = "mavlink_parser";
+constexpr const char* kMavlinkTarget = "mavlink_parser";
 
 class ZeroSha256 final : public link::Sha256 {
   public:
@@ -36,7 +36,7 @@ void check_round_trip(const link::Frame& frame) {
     std::uint8_t encoded[link::kMaxPayloadLength] = {};
     message.encode(encoded);
     const std::size_t known = Message::info().max_length;
-    KESTREL_FUZZ_CHECK(kName, std::memcmp(encoded, frame.payload.data(), known) == 0);
+    KESTREL_FUZZ_CHECK(kMavlinkTarget, std::memcmp(encoded, frame.payload.data(), known) == 0);
 }
 
 void decode(const link::Frame& frame) {
@@ -65,7 +65,8 @@ void decode(const link::Frame& frame) {
         case Odometry::kId:
             return check_round_trip<Odometry>(frame);
         default:
-            fuzz_invariant_failed(kName, "a frame of a message missing from the decoder switch");
+            fuzz_invariant_failed(kMavlinkTarget,
+                                  "a frame of a message missing from the decoder switch");
     }
 }
 
@@ -76,27 +77,30 @@ struct CheckingSink final : link::FrameSink {
     void on_frame(const link::Frame& f) override {
         using namespace link;
         ++frames;
-        KESTREL_FUZZ_CHECK(kName, f.info != nullptr && f.info == find_message(f.msgid));
-        KESTREL_FUZZ_CHECK(kName, f.bytes != nullptr && f.bytes[0] == kMagicV2);
+        KESTREL_FUZZ_CHECK(kMavlinkTarget, f.info != nullptr && f.info == find_message(f.msgid));
+        KESTREL_FUZZ_CHECK(kMavlinkTarget, f.bytes != nullptr && f.bytes[0] == kMagicV2);
         const std::size_t signed_length = kHeaderLengthV2 + f.payload_length + kChecksumLength;
-        KESTREL_FUZZ_CHECK(kName,
+        KESTREL_FUZZ_CHECK(kMavlinkTarget,
                            f.length == signed_length + (f.is_signed ? kSignatureBlockLength : 0));
-        KESTREL_FUZZ_CHECK(kName, f.length <= kMaxFrameLength);
-        KESTREL_FUZZ_CHECK(kName, f.is_signed == ((f.incompat_flags & kIncompatSigned) != 0));
-        KESTREL_FUZZ_CHECK(kName, (f.incompat_flags & ~kKnownIncompatFlags) == 0);
+        KESTREL_FUZZ_CHECK(kMavlinkTarget, f.length <= kMaxFrameLength);
+        KESTREL_FUZZ_CHECK(kMavlinkTarget,
+                           f.is_signed == ((f.incompat_flags & kIncompatSigned) != 0));
+        KESTREL_FUZZ_CHECK(kMavlinkTarget, (f.incompat_flags & ~kKnownIncompatFlags) == 0);
         const std::uint16_t crc =
             frame_checksum(f.bytes, kHeaderLengthV2, f.payload_length, f.info->crc_extra);
-        KESTREL_FUZZ_CHECK(kName, f.bytes[kHeaderLengthV2 + f.payload_length] == (crc & 0xFF));
-        KESTREL_FUZZ_CHECK(kName, f.bytes[kHeaderLengthV2 + f.payload_length + 1] == (crc >> 8));
-        KESTREL_FUZZ_CHECK(
-            kName, std::memcmp(f.payload.data(), f.bytes + kHeaderLengthV2, f.payload_length) == 0);
+        KESTREL_FUZZ_CHECK(kMavlinkTarget,
+                           f.bytes[kHeaderLengthV2 + f.payload_length] == (crc & 0xFF));
+        KESTREL_FUZZ_CHECK(kMavlinkTarget,
+                           f.bytes[kHeaderLengthV2 + f.payload_length + 1] == (crc >> 8));
+        KESTREL_FUZZ_CHECK(kMavlinkTarget, std::memcmp(f.payload.data(), f.bytes + kHeaderLengthV2,
+                                                       f.payload_length) == 0);
         for (std::size_t i = f.payload_length; i < f.payload.size(); ++i) {
-            KESTREL_FUZZ_CHECK(kName, f.payload[i] == 0);
+            KESTREL_FUZZ_CHECK(kMavlinkTarget, f.payload[i] == 0);
         }
         if (verifying) {
-            KESTREL_FUZZ_CHECK(kName, is_accepted(f.signature));
+            KESTREL_FUZZ_CHECK(kMavlinkTarget, is_accepted(f.signature));
         } else {
-            KESTREL_FUZZ_CHECK(kName, f.signature == SignatureCheck::kNotVerified);
+            KESTREL_FUZZ_CHECK(kMavlinkTarget, f.signature == SignatureCheck::kNotVerified);
         }
         decode(f);
     }
@@ -143,31 +147,33 @@ int fuzz_mavlink_parser(const std::uint8_t* data, std::size_t size) {
     if (chunk == 0) {
         for (std::size_t i = 0; i < size; ++i) {
             parser.parse_byte(data[i], sink);
-            KESTREL_FUZZ_CHECK(kName, parser.bytes_held() < link::kMaxFrameLength);
+            KESTREL_FUZZ_CHECK(kMavlinkTarget, parser.bytes_held() < link::kMaxFrameLength);
         }
     } else {
         for (std::size_t at = 0; at < size; at += chunk) {
             const std::size_t n = size - at < chunk ? size - at : chunk;
             parser.parse(data + at, n, sink);
-            KESTREL_FUZZ_CHECK(kName, parser.bytes_held() < link::kMaxFrameLength);
+            KESTREL_FUZZ_CHECK(kMavlinkTarget, parser.bytes_held() < link::kMaxFrameLength);
         }
     }
 
     const link::ParserCounters& c = parser.counters();
-    KESTREL_FUZZ_CHECK(kName, c.frames_ok == sink.frames);
-    KESTREL_FUZZ_CHECK(kName, c.bytes_skipped <= size);
+    KESTREL_FUZZ_CHECK(kMavlinkTarget, c.frames_ok == sink.frames);
+    KESTREL_FUZZ_CHECK(kMavlinkTarget, c.bytes_skipped <= size);
     // Every frame the verifier judged was either delivered or counted as rejected.
     if (sink.verifying) {
-        KESTREL_FUZZ_CHECK(kName, verifier.results().total() == c.frames_ok + c.signature_rejected);
+        KESTREL_FUZZ_CHECK(kMavlinkTarget,
+                           verifier.results().total() == c.frames_ok + c.signature_rejected);
     } else {
-        KESTREL_FUZZ_CHECK(kName, c.signature_rejected == 0 && verifier.results().total() == 0);
+        KESTREL_FUZZ_CHECK(kMavlinkTarget,
+                           c.signature_rejected == 0 && verifier.results().total() == 0);
     }
     // Each tracked frame is new, repeated or follows a gap; the table caps how many are tracked.
-    KESTREL_FUZZ_CHECK(kName, c.untracked_senders <= c.frames_ok);
+    KESTREL_FUZZ_CHECK(kMavlinkTarget, c.untracked_senders <= c.frames_ok);
 
     // After a reset nothing half-received survives.
     parser.reset_frame();
-    KESTREL_FUZZ_CHECK(kName, parser.bytes_held() == 0);
+    KESTREL_FUZZ_CHECK(kMavlinkTarget, parser.bytes_held() == 0);
     return 0;
 }
 

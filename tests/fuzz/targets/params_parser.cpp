@@ -13,15 +13,15 @@
 namespace kestrel::fuzz {
 namespace {
 
-constexpr const char* kName = "params_parser";
+constexpr const char* kParamsTarget = "params_parser";
 
 void check_in_schema(const Params& params) {
     for (std::size_t i = 0; i < param_count(); ++i) {
         const ParamSpec& spec = param_spec(i);
         const double v = param_value(params, i);
-        KESTREL_FUZZ_CHECK(kName, std::isfinite(v));
-        KESTREL_FUZZ_CHECK(kName, v >= spec.min_value && v <= spec.max_value);
-        if (spec.type != ParamType::kDouble) KESTREL_FUZZ_CHECK(kName, v == std::floor(v));
+        KESTREL_FUZZ_CHECK(kParamsTarget, std::isfinite(v));
+        KESTREL_FUZZ_CHECK(kParamsTarget, v >= spec.min_value && v <= spec.max_value);
+        if (spec.type != ParamType::kDouble) KESTREL_FUZZ_CHECK(kParamsTarget, v == std::floor(v));
     }
 }
 
@@ -65,24 +65,25 @@ int fuzz_params_parser(const std::uint8_t* data, std::size_t size) {
 
     Params again;
     ParamParseError error_again;
-    KESTREL_FUZZ_CHECK(kName, parse_params(text, size, again, error_again) == status);
-    KESTREL_FUZZ_CHECK(kName, same_values(params, again) && error.line == error_again.line);
+    KESTREL_FUZZ_CHECK(kParamsTarget, parse_params(text, size, again, error_again) == status);
+    KESTREL_FUZZ_CHECK(kParamsTarget, same_values(params, again) && error.line == error_again.line);
 
     if (status != Status::kOk) {
-        KESTREL_FUZZ_CHECK(kName, error.status == status);
-        KESTREL_FUZZ_CHECK(kName, error.line >= 1 && error.line <= lines);
-        KESTREL_FUZZ_CHECK(kName, error.reason != nullptr && error.reason[0] != '\0');
-        KESTREL_FUZZ_CHECK(kName, std::memchr(error.name, '\0', sizeof error.name) != nullptr);
+        KESTREL_FUZZ_CHECK(kParamsTarget, error.status == status);
+        KESTREL_FUZZ_CHECK(kParamsTarget, error.line >= 1 && error.line <= lines);
+        KESTREL_FUZZ_CHECK(kParamsTarget, error.reason != nullptr && error.reason[0] != '\0');
+        KESTREL_FUZZ_CHECK(kParamsTarget,
+                           std::memchr(error.name, '\0', sizeof error.name) != nullptr);
         return 0;
     }
-    KESTREL_FUZZ_CHECK(kName, error.line == 0 && error.status == Status::kOk);
+    KESTREL_FUZZ_CHECK(kParamsTarget, error.line == 0 && error.status == Status::kOk);
 
     const std::string printed = print(params);
     Params reparsed;
     ParamParseError reparse_error;
-    KESTREL_FUZZ_CHECK(kName, parse_params(printed.data(), printed.size(), reparsed,
-                                           reparse_error) == Status::kOk);
-    KESTREL_FUZZ_CHECK(kName, same_values(params, reparsed));
+    KESTREL_FUZZ_CHECK(kParamsTarget, parse_params(printed.data(), printed.size(), reparsed,
+                                                   reparse_error) == Status::kOk);
+    KESTREL_FUZZ_CHECK(kParamsTarget, same_values(params, reparsed));
     return 0;
 }
 

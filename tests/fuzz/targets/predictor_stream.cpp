@@ -25,7 +25,7 @@
 namespace kestrel::fuzz {
 namespace {
 
-constexpr const char* kName = "predictor_stream";
+constexpr const char* kPredictorTarget = "predictor_stream";
 constexpr std::size_t kHeader = 6;
 constexpr std::size_t kRecord = 7;
 constexpr std::size_t kMaxRecords = 400;  // keeps one input well under a second
@@ -76,20 +76,21 @@ Eigen::Vector3d next_position(const std::uint8_t* r, const Eigen::Vector3d& last
 
 void check_prediction(const predict::TargetPrediction& prediction) {
     if (!prediction.has_value()) return;
-    KESTREL_FUZZ_CHECK(kName, prediction.valid_from() <= prediction.valid_until());
-    KESTREL_FUZZ_CHECK(kName, prediction.degree() >= 0 &&
-                                  prediction.degree() <= predict::TargetPrediction::kMaxDegree);
-    KESTREL_FUZZ_CHECK(kName, prediction.coefficients().allFinite());
+    KESTREL_FUZZ_CHECK(kPredictorTarget, prediction.valid_from() <= prediction.valid_until());
+    KESTREL_FUZZ_CHECK(
+        kPredictorTarget,
+        prediction.degree() >= 0 && prediction.degree() <= predict::TargetPrediction::kMaxDegree);
+    KESTREL_FUZZ_CHECK(kPredictorTarget, prediction.coefficients().allFinite());
     const Duration span = prediction.valid_until() - prediction.valid_from();
     constexpr int kSamples = 8;
     for (int i = 0; i <= kSamples; ++i) {
         const Timestamp t = prediction.valid_from() + Duration::from_us(span.us() / kSamples * i);
-        KESTREL_FUZZ_CHECK(kName, prediction.covers(t));
-        KESTREL_FUZZ_CHECK(kName, prediction.position(t).allFinite());
-        KESTREL_FUZZ_CHECK(kName, prediction.velocity(t).allFinite());
-        KESTREL_FUZZ_CHECK(kName, prediction.acceleration(t).allFinite());
+        KESTREL_FUZZ_CHECK(kPredictorTarget, prediction.covers(t));
+        KESTREL_FUZZ_CHECK(kPredictorTarget, prediction.position(t).allFinite());
+        KESTREL_FUZZ_CHECK(kPredictorTarget, prediction.velocity(t).allFinite());
+        KESTREL_FUZZ_CHECK(kPredictorTarget, prediction.acceleration(t).allFinite());
     }
-    KESTREL_FUZZ_CHECK(kName, prediction.position(prediction.valid_until()).allFinite());
+    KESTREL_FUZZ_CHECK(kPredictorTarget, prediction.position(prediction.valid_until()).allFinite());
 }
 
 template <std::size_t Capacity>
@@ -105,11 +106,11 @@ void run(predict::PredictionMethod& method, const std::uint8_t* header, const st
     config.outlier_reset_count = 1 + header[5] % 8;
     const Status configured = predictor.configure(config);
     if (config.window > Capacity) {
-        KESTREL_FUZZ_CHECK(kName, configured == Status::kInvalidArgument);
+        KESTREL_FUZZ_CHECK(kPredictorTarget, configured == Status::kInvalidArgument);
         config.window = Capacity;
-        KESTREL_FUZZ_CHECK(kName, predictor.configure(config) == Status::kOk);
+        KESTREL_FUZZ_CHECK(kPredictorTarget, predictor.configure(config) == Status::kOk);
     } else {
-        KESTREL_FUZZ_CHECK(kName, configured == Status::kOk);
+        KESTREL_FUZZ_CHECK(kPredictorTarget, configured == Status::kOk);
     }
 
     std::int64_t stamp = 1000000;
@@ -119,8 +120,8 @@ void run(predict::PredictionMethod& method, const std::uint8_t* header, const st
         const std::uint8_t* r = data + n * kRecord;
         if ((r[0] >> 6) == 3U) {
             predictor.restart();
-            KESTREL_FUZZ_CHECK(kName, predictor.window().size() == 0);
-            KESTREL_FUZZ_CHECK(kName, !predictor.prediction().has_value());
+            KESTREL_FUZZ_CHECK(kPredictorTarget, predictor.window().size() == 0);
+            KESTREL_FUZZ_CHECK(kPredictorTarget, !predictor.prediction().has_value());
         }
         const std::int64_t step = step_us(r);
         stamp = step > 0 ? (stamp > kStampLimit - step ? kStampLimit : stamp + step)
@@ -135,35 +136,41 @@ void run(predict::PredictionMethod& method, const std::uint8_t* header, const st
         const predict::ObserveResult result = predictor.observe(observation);
         ++calls;  // restart() keeps the counters, so they count every call
         const predict::PredictorStats& stats = predictor.stats();
-        KESTREL_FUZZ_CHECK(kName, stats.accepted == accepted_before + (result.accepted ? 1 : 0));
+        KESTREL_FUZZ_CHECK(kPredictorTarget,
+                           stats.accepted == accepted_before + (result.accepted ? 1 : 0));
         if (!result.accepted) {
-            KESTREL_FUZZ_CHECK(kName, result.reason < predict::ObservationReject::kCount);
-            KESTREL_FUZZ_CHECK(kName, !result.fitted);
+            KESTREL_FUZZ_CHECK(kPredictorTarget,
+                               result.reason < predict::ObservationReject::kCount);
+            KESTREL_FUZZ_CHECK(kPredictorTarget, !result.fitted);
             KESTREL_FUZZ_CHECK(
-                kName, predictor.prediction().quality() == predict::PredictionQuality::kNone ||
-                           predictor.prediction().quality() == predict::PredictionQuality::kStale);
+                kPredictorTarget,
+                predictor.prediction().quality() == predict::PredictionQuality::kNone ||
+                    predictor.prediction().quality() == predict::PredictionQuality::kStale);
         }
-        if (!candidate.allFinite()) KESTREL_FUZZ_CHECK(kName, !result.accepted);
+        if (!candidate.allFinite()) KESTREL_FUZZ_CHECK(kPredictorTarget, !result.accepted);
         // An outlier that restarts the window is counted as an outlier and then accepted.
+        KESTREL_FUZZ_CHECK(kPredictorTarget, predictor.rejects().total() ==
+                                                 calls - stats.accepted + stats.outlier_restarts);
         KESTREL_FUZZ_CHECK(
-            kName, predictor.rejects().total() == calls - stats.accepted + stats.outlier_restarts);
-        KESTREL_FUZZ_CHECK(
-            kName, stats.fits == stats.optimal_fits + stats.degraded_fits + stats.failed_fits);
-        KESTREL_FUZZ_CHECK(kName, stats.max_solver_iterations >= result.fit.solver_iterations);
+            kPredictorTarget,
+            stats.fits == stats.optimal_fits + stats.degraded_fits + stats.failed_fits);
+        KESTREL_FUZZ_CHECK(kPredictorTarget,
+                           stats.max_solver_iterations >= result.fit.solver_iterations);
         if (result.fitted) {
-            KESTREL_FUZZ_CHECK(kName, predictor.window().size() >= predict::kMinObservations);
+            KESTREL_FUZZ_CHECK(kPredictorTarget,
+                               predictor.window().size() >= predict::kMinObservations);
         }
         if (result.fitted && result.fit.outcome != predict::FitOutcome::kFailed) {
-            KESTREL_FUZZ_CHECK(kName, predictor.prediction().has_value());
-            KESTREL_FUZZ_CHECK(
-                kName, predictor.prediction().quality() != predict::PredictionQuality::kStale);
+            KESTREL_FUZZ_CHECK(kPredictorTarget, predictor.prediction().has_value());
+            KESTREL_FUZZ_CHECK(kPredictorTarget, predictor.prediction().quality() !=
+                                                     predict::PredictionQuality::kStale);
         }
 
         const IVector<predict::TargetObservation>& window = predictor.window();
-        KESTREL_FUZZ_CHECK(kName, window.size() <= predictor.config().window);
+        KESTREL_FUZZ_CHECK(kPredictorTarget, window.size() <= predictor.config().window);
         for (std::size_t i = 0; i < window.size(); ++i) {
-            KESTREL_FUZZ_CHECK(kName, window[i].position.allFinite());
-            if (i > 0) KESTREL_FUZZ_CHECK(kName, window[i - 1].stamp < window[i].stamp);
+            KESTREL_FUZZ_CHECK(kPredictorTarget, window[i].position.allFinite());
+            if (i > 0) KESTREL_FUZZ_CHECK(kPredictorTarget, window[i - 1].stamp < window[i].stamp);
         }
         check_prediction(predictor.prediction());
     }

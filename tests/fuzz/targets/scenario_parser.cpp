@@ -18,7 +18,7 @@
 namespace kestrel::fuzz {
 namespace {
 
-constexpr const char* kName = "scenario_parser";
+constexpr const char* kScenarioTarget = "scenario_parser";
 constexpr int kMaxForest = 20;
 constexpr double kMaxDurationS = 15.0;
 constexpr std::size_t kMaxWaypoints = 64;
@@ -34,17 +34,18 @@ bool bounded_to_build(const sim::Scenario& s) {
 }
 
 void check_setup(const sim::Scenario& scenario, const sim::ScenarioSetup& setup) {
-    KESTREL_FUZZ_CHECK(kName, setup.target != nullptr);
+    KESTREL_FUZZ_CHECK(kScenarioTarget, setup.target != nullptr);
     const std::size_t explicit_count = scenario.world.obstacles.size();
     const std::size_t forest_count =
         scenario.world.random_forest ? static_cast<std::size_t>(scenario.world.random_forest->count)
                                      : 0;
-    KESTREL_FUZZ_CHECK(kName, setup.world.obstacles().size() <= explicit_count + forest_count);
+    KESTREL_FUZZ_CHECK(kScenarioTarget,
+                       setup.world.obstacles().size() <= explicit_count + forest_count);
     constexpr int kSamples = 32;
     for (int i = 0; i <= kSamples; ++i) {
         const double t = scenario.duration_s * i / kSamples;
-        KESTREL_FUZZ_CHECK(kName, setup.target->position(t).allFinite());
-        KESTREL_FUZZ_CHECK(kName, setup.target->velocity(t).allFinite());
+        KESTREL_FUZZ_CHECK(kScenarioTarget, setup.target->position(t).allFinite());
+        KESTREL_FUZZ_CHECK(kScenarioTarget, setup.target->velocity(t).allFinite());
     }
 }
 
@@ -66,27 +67,30 @@ int fuzz_scenario_parser(const std::uint8_t* data, std::size_t size) {
         load = sim::parse_scenario(text, kSource);
         again = sim::parse_scenario(text, kSource);
     } catch (const std::exception& e) {
-        fuzz_invariant_failed(kName, e.what());
+        fuzz_invariant_failed(kScenarioTarget, e.what());
     } catch (...) {
-        fuzz_invariant_failed(kName, "a non-standard exception escaped parse_scenario");
+        fuzz_invariant_failed(kScenarioTarget, "a non-standard exception escaped parse_scenario");
     }
-    KESTREL_FUZZ_CHECK(kName, load.ok() == load.error.empty());
-    KESTREL_FUZZ_CHECK(kName, load.ok() == again.ok() && load.error == again.error);
-    KESTREL_FUZZ_CHECK(kName, load.warnings == again.warnings);
-    for (const std::string& w : load.warnings) KESTREL_FUZZ_CHECK(kName, starts_with_source(w));
+    KESTREL_FUZZ_CHECK(kScenarioTarget, load.ok() == load.error.empty());
+    KESTREL_FUZZ_CHECK(kScenarioTarget, load.ok() == again.ok() && load.error == again.error);
+    KESTREL_FUZZ_CHECK(kScenarioTarget, load.warnings == again.warnings);
+    for (const std::string& w : load.warnings)
+        KESTREL_FUZZ_CHECK(kScenarioTarget, starts_with_source(w));
     if (!load.ok()) {
-        KESTREL_FUZZ_CHECK(kName, starts_with_source(load.error));
+        KESTREL_FUZZ_CHECK(kScenarioTarget, starts_with_source(load.error));
         return 0;
     }
     const sim::Scenario& s = *load.scenario;
-    KESTREL_FUZZ_CHECK(kName, !s.name.empty() && std::isfinite(s.duration_s) && s.duration_s > 0);
-    KESTREL_FUZZ_CHECK(kName, (s.world.bounds_max.array() > s.world.bounds_min.array()).all());
-    KESTREL_FUZZ_CHECK(kName, s.uav.start.allFinite());
+    KESTREL_FUZZ_CHECK(kScenarioTarget,
+                       !s.name.empty() && std::isfinite(s.duration_s) && s.duration_s > 0);
+    KESTREL_FUZZ_CHECK(kScenarioTarget,
+                       (s.world.bounds_max.array() > s.world.bounds_min.array()).all());
+    KESTREL_FUZZ_CHECK(kScenarioTarget, s.uav.start.allFinite());
     if (bounded_to_build(s)) {
         try {
             build_and_check(s);
         } catch (const std::exception& e) {
-            fuzz_invariant_failed(kName, e.what());
+            fuzz_invariant_failed(kScenarioTarget, e.what());
         }
     }
     return 0;
