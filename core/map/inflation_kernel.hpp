@@ -16,6 +16,16 @@ struct KernelOffset {
     std::int8_t dz = 0;
 };
 
+// The same footprint by columns: every (dx, dy) it covers, with dz in [-half_height, half_height].
+struct KernelColumn {
+    std::int8_t dx = 0;
+    std::int8_t dy = 0;
+    std::int8_t half_height = 0;
+};
+
+// An inflation of at most 10 cells covers at most 21 x 21 columns.
+inline constexpr std::size_t kMaxKernelColumns = 21 * 21;
+
 class InflationKernel {
   public:
     // Offsets whose centre-to-centre distance is at most `radius_cells` (a small tolerance keeps
@@ -26,10 +36,14 @@ class InflationKernel {
     const KernelOffset& operator[](std::size_t i) const { return offsets_[i]; }
     const KernelOffset* begin() const { return offsets_.data(); }
     const KernelOffset* end() const { return offsets_.data() + count_; }
+    const KernelColumn* columns_begin() const { return columns_.data(); }
+    const KernelColumn* columns_end() const { return columns_.data() + column_count_; }
 
   private:
     std::array<KernelOffset, kMaxKernelOffsets> offsets_{};
+    std::array<KernelColumn, kMaxKernelColumns> columns_{};
     std::size_t count_ = 0;
+    std::size_t column_count_ = 0;
     int reach_ = 0;
 };
 

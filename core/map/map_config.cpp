@@ -50,7 +50,9 @@ MapConfig MapConfig::from_params(const Params& params) {
     c.free_bubble_radius = params.map_free_bubble_radius;
     c.unknown_policy = static_cast<UnknownPolicy>(params.map_unknown_policy);
     c.unknown_near_radius = params.map_unknown_near_radius;
+    c.unknown_inflation_radius = params.map_unknown_inflation_radius;
     c.clear_footprint = params.map_clear_footprint;
+    c.footprint_radius = params.map_footprint_radius;
     return c;
 }
 
@@ -79,7 +81,9 @@ Status MapConfig::validate(std::size_t cells_z, std::size_t max_rays) const {
     if (!finite(inflation_radius) || inflation_radius < 0.0 || inflation_cells() > 10)
         return Status::kInvalidArgument;
     if (!finite(target_mask_margin) || target_mask_margin < 0.0 || !finite(free_bubble_radius) ||
-        free_bubble_radius < 0.0 || !finite(unknown_near_radius) || unknown_near_radius < 0.0)
+        free_bubble_radius < 0.0 || !finite(unknown_near_radius) || unknown_near_radius < 0.0 ||
+        !finite(footprint_radius) || footprint_radius < 0.0 || !finite(unknown_inflation_radius) ||
+        unknown_inflation_radius < 0.0 || unknown_inflation_radius / resolution > 10.0 + 1e-9)
         return Status::kInvalidArgument;
     if (unknown_policy != UnknownPolicy::kFree && unknown_policy != UnknownPolicy::kOccupied &&
         unknown_policy != UnknownPolicy::kOccupiedNearVehicle)

@@ -46,7 +46,9 @@ struct MapConfig {
     double free_bubble_radius = 1.0;
     UnknownPolicy unknown_policy = UnknownPolicy::kOccupiedNearVehicle;
     double unknown_near_radius = 1.0;
+    double unknown_inflation_radius = 0.0;  // near unknown also blocks cells this close
     bool clear_footprint = true;
+    double footprint_radius = 0.2;  // cleared around the body (capped at inflation_radius)
 
     static MapConfig from_params(const Params& params);
     // kInvalidArgument when a value is out of its domain, the z band needs more than `cells_z`

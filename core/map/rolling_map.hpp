@@ -196,6 +196,7 @@ class RollingMap final : public OccupancyQuery {
     std::uint8_t frame_tag_ = 0;  // stamps: 2 * tag (hit), 2 * tag + 1 (miss)
 
     InflationKernel kernel_;
+    InflationKernel unknown_kernel_;  // by columns: what a near unknown voxel blocks
     MapConfig config_;
     LogOddsTable table_;
     GridGeometry grid_;

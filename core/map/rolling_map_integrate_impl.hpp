@@ -159,10 +159,16 @@ template <std::size_t N, std::size_t Z, std::size_t R>
 void RollingMap<N, Z, R>::end_frame(Timestamp stamp, const Eigen::Vector3d& body_position,
                                     IntegrationReport& report) {
     if (config_.clear_footprint) {
-        // The vehicle's own body is free space; only unknown voxels change.
+        // The vehicle's own body is free space (anything there would be a collision); only
+        // unknown voxels change. Not the whole inflation radius: an unseen surface may lie there.
         const CellIndex b = grid_.cell_of(body_position);
         const std::int8_t observed_free = table_.update(LogOddsTable::kUnknown, table_.miss);
+        // The kernel reaches the inflation radius only.
+        const double cells =
+            std::min(config_.footprint_radius, config_.inflation_radius) / grid_.resolution();
+        const double limit = cells * cells + 1e-6;
         for (const KernelOffset& o : kernel_) {
+            if (static_cast<double>(o.dx * o.dx + o.dy * o.dy + o.dz * o.dz) > limit) continue;
             const CellIndex c{b.x + o.dx, b.y + o.dy, b.z + o.dz};
             if (!in_window(c)) continue;
             const std::size_t v = voxel_index(c);

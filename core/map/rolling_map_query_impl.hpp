@@ -7,6 +7,7 @@
 // centre lies within the inflation radius of that cell's centre, the cell is not cut by the
 // ground/ceiling planes (with the radius), and the unknown policy allows it.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -36,25 +37,43 @@ Eigen::AlignedBox3d RollingMap<N, Z, R>::bounds() const {
     return Eigen::AlignedBox3d(lo, hi);
 }
 
+// An unknown voxel may hide a surface, so near the vehicle it blocks as an occupied voxel does:
+// every cell within the inflation radius of it (the inflation kernel, by columns).
 template <std::size_t N, std::size_t Z, std::size_t R>
 bool RollingMap<N, Z, R>::unknown_blocks(const CellIndex& c) const {
     if (config_.unknown_policy == UnknownPolicy::kFree) return false;
-    if (((unknown_bits_[column_index(c.x, c.y)] >> c.z) & 1u) == 0) return false;
-    if (config_.unknown_policy == UnknownPolicy::kOccupied) return true;
-    const double r = config_.unknown_near_radius;
-    return rolling_map_detail::squared_distance(grid_.center_of(c), vehicle_position_) <= r * r;
+    if (config_.unknown_policy == UnknownPolicy::kOccupied)
+        return ((unknown_bits_[column_index(c.x, c.y)] >> c.z) & 1u) != 0;
+    const double reach = config_.unknown_near_radius + config_.unknown_inflation_radius;
+    if (rolling_map_detail::squared_distance(grid_.center_of(c), vehicle_position_) >
+        reach * reach * (1.0 + 1e-9) + 1e-12)
+        return false;
+    for (const KernelColumn* k = unknown_kernel_.columns_begin();
+         k != unknown_kernel_.columns_end(); ++k) {
+        const std::int32_t x = c.x + k->dx;
+        const std::int32_t y = c.y + k->dy;
+        if (!in_window(CellIndex{x, y, 0})) continue;
+        if (near_unknown_levels(x, y, c.z - k->half_height, c.z + k->half_height) != 0) return true;
+    }
+    return false;
 }
 
-// Unknown levels z0..z1 of column (x, y) within the near radius of the vehicle.
+// Unknown levels z0..z1 (clipped to the band) of column (x, y) within the near radius of the
+// vehicle.
 template <std::size_t N, std::size_t Z, std::size_t R>
 typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::near_unknown_levels(
     std::int32_t x, std::int32_t y, std::int32_t z0, std::int32_t z1) const {
+    z0 = std::max<std::int32_t>(z0, 0);
+    z1 = std::min<std::int32_t>(z1, levels_ - 1);
+    if (z0 > z1) return 0;
     ColumnBits bits = unknown_bits_[column_index(x, y)] & level_range(z0, z1);
     ColumnBits blocked = 0;
+    const double r = config_.unknown_near_radius;
     while (bits != 0) {
         const auto z = static_cast<std::int32_t>(__builtin_ctzll(bits));
         bits &= static_cast<ColumnBits>(bits - 1);
-        if (unknown_blocks(CellIndex{x, y, z}))
+        if (rolling_map_detail::squared_distance(grid_.center_of(CellIndex{x, y, z}),
+                                                 vehicle_position_) <= r * r)
             blocked |= static_cast<ColumnBits>(ColumnBits{1} << z);
     }
     return blocked;
@@ -111,14 +130,32 @@ bool RollingMap<N, Z, R>::is_box_free(const Eigen::AlignedBox3d& box) const {
         if ((any & levels) != 0) return false;
     }
     if (config_.unknown_policy != UnknownPolicy::kOccupiedNearVehicle) return true;
-    // Skip the near test when the box's cell centres are all clearly beyond the radius.
+    // Near-vehicle unknown voxels block every cell within the inflation radius: look for one
+    // within that radius of the box's cell centres, skipping the search when even the widened
+    // box is clearly beyond the near radius.
     const Eigen::AlignedBox3d centres(grid_.center_of(lo), grid_.center_of(hi));
     const double r = config_.unknown_near_radius;
-    if (centres.squaredExteriorDistance(vehicle_position_) > r * r * (1.0 + 1e-9) + 1e-12)
+    const double inflation = config_.unknown_inflation_radius;
+    const double res = grid_.resolution();
+    Eigen::AlignedBox3d widened = centres;
+    widened.min().array() -= inflation;
+    widened.max().array() += inflation;
+    if (widened.squaredExteriorDistance(vehicle_position_) > r * r * (1.0 + 1e-9) + 1e-12)
         return true;
-    for (std::int32_t y = lo.y; y <= hi.y; ++y)
-        for (std::int32_t x = lo.x; x <= hi.x; ++x)
-            if (near_unknown_levels(x, y, lo.z, hi.z) != 0) return false;
+    const auto reach = static_cast<std::int32_t>(unknown_kernel_.reach());
+    const double limit = inflation * inflation + 1e-6 * res * res;
+    for (std::int32_t y = lo.y - reach; y <= hi.y + reach; ++y) {
+        for (std::int32_t x = lo.x - reach; x <= hi.x + reach; ++x) {
+            if (!in_window(CellIndex{x, y, 0})) continue;
+            ColumnBits near = near_unknown_levels(x, y, lo.z - reach, hi.z + reach);
+            while (near != 0) {
+                const auto z = static_cast<std::int32_t>(__builtin_ctzll(near));
+                near &= static_cast<ColumnBits>(near - 1);
+                if (centres.squaredExteriorDistance(grid_.center_of(CellIndex{x, y, z})) <= limit)
+                    return false;
+            }
+        }
+    }
     return true;
 }
 

@@ -34,7 +34,8 @@ Status RollingMap<N, Z, R>::init(const MapConfig& config, const Eigen::Vector3d&
     levels_ = static_cast<std::int32_t>(
         std::ceil((config.z_max - config.z_min) / config.resolution - 1e-6));
     levels_ = std::clamp(levels_, std::int32_t{1}, static_cast<std::int32_t>(Z));
-    if (!kernel_.build(config.inflation_radius / config.resolution)) {
+    if (!kernel_.build(config.inflation_radius / config.resolution) ||
+        !unknown_kernel_.build(config.unknown_inflation_radius / config.resolution)) {
         return Status::kInvalidArgument;
     }
     band_bits_ = level_range(0, levels_ - 1);

@@ -27,5 +27,9 @@
       "unknown space: 0 free, 1 occupied, 2 occupied near the vehicle only")                      \
     X(double, map_unknown_near_radius, 1.0, 0.0, 10.0,                                            \
       "policy 2: unknown within this distance of the vehicle is not free, m")                     \
+    X(double, map_unknown_inflation_radius, 0.0, 0.0, 1.0,                                        \
+      "policy 2: near unknown voxels also block cells within this distance, m")                   \
     X(bool, map_clear_footprint, true, 0, 1,                                                      \
-      "unknown voxels inside the vehicle's radius become free at each frame")
+      "unknown voxels inside the vehicle's body become free at each frame")                       \
+    X(double, map_footprint_radius, 0.2, 0.0, 1.0,                                                \
+      "body radius for map_clear_footprint (capped at the inflation radius), m")

@@ -23,6 +23,15 @@ void Tracker<Caps>::on_vehicle_state(const hal::VehicleState& state) {
         const Eigen::Vector3d forward = pose.orientation * Eigen::Vector3d::UnitX();
         yaw_.reset(heading_of(forward.x(), forward.y(), 0.0, 1.0e-6));
         map_.init(config_.map, state.position);
+        // The climb is flown without a plan, so the column above the take-off spot is as free
+        // as the bubble at its foot. Needed when near unknown space is inflated: the unseen
+        // space beside the climb would otherwise block the vehicle at the top.
+        if (config_.map.unknown_inflation_radius > 0.0) {
+            const double step = std::max(0.5 * config_.map.free_bubble_radius, 0.1);
+            for (double h = step; h < config_.takeoff_height_m + step; h += step)
+                map_.mark_free_sphere(state.position + Eigen::Vector3d(0.0, 0.0, h),
+                                      config_.map.free_bubble_radius);
+        }
     } else if (was_reset) {
         // The estimator moved its frame: re-anchor what Kestrel keeps in world coordinates by
         // the jump (the vehicle itself did not move), and drop what cannot be moved exactly.

@@ -42,10 +42,15 @@ bool brute_box_free(const SmallMap& map, const Eigen::AlignedBox3d& box) {
 }
 
 TEST(MapQueries, BoxFreeEqualsBruteForceOnRandomBoxes) {
-    for (const UnknownPolicy policy :
-         {UnknownPolicy::kFree, UnknownPolicy::kOccupied, UnknownPolicy::kOccupiedNearVehicle}) {
-        auto map = test::make_map<SmallMap>(query_config(policy), Eigen::Vector3d(0, 0, 1));
-        Rng rng(static_cast<std::uint64_t>(policy) + 20);
+    // The last case inflates near unknown voxels (map_unknown_inflation_radius).
+    for (int policy_case = 0; policy_case < 4; ++policy_case) {
+        const UnknownPolicy policy = policy_case == 0   ? UnknownPolicy::kFree
+                                     : policy_case == 1 ? UnknownPolicy::kOccupied
+                                                        : UnknownPolicy::kOccupiedNearVehicle;
+        MapConfig config = query_config(policy);
+        if (policy_case == 3) config.unknown_inflation_radius = 0.3;
+        auto map = test::make_map<SmallMap>(config, Eigen::Vector3d(0, 0, 1));
+        Rng rng(static_cast<std::uint64_t>(policy_case) + 20);
         fill_random_world(*map, rng);
         ASSERT_TRUE(map->set_vehicle_position(Eigen::Vector3d(0.3, 0.9, 1.2)));
         int free_count = 0;
@@ -250,9 +255,46 @@ TEST(MapUnknownPolicy, TheVehicleFootprintBecomesFree) {
     f.body = test::pose_at(p);
     EXPECT_EQ(map->integrate(f).status, Status::kOk);
     EXPECT_EQ(map->voxel_state(p), VoxelState::kFree);
-    EXPECT_EQ(map->voxel_state(p + Eigen::Vector3d(0.3, 0, 0)), VoxelState::kFree);
-    EXPECT_EQ(map->voxel_state(p + Eigen::Vector3d(0.4, 0, 0)), VoxelState::kUnknown);
+    // The body's radius (0.2 m), not the inflation radius: an unseen surface may lie beyond it.
+    EXPECT_EQ(map->voxel_state(p + Eigen::Vector3d(0.2, 0, 0)), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(p + Eigen::Vector3d(0, -0.2, 0)), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(p + Eigen::Vector3d(0.3, 0, 0)), VoxelState::kUnknown);
     EXPECT_EQ(map->vehicle_position(), p);
+}
+
+TEST(MapUnknownPolicy, InflatedNearUnknownBlocksWithinItsRadiusOnly) {
+    const Eigen::Vector3d vehicle(0.05, 0.05, 1.05);
+    const Eigen::Vector3d unknown = vehicle + Eigen::Vector3d(0.5, 0.0, 0.0);
+    for (const double inflation : {0.0, 0.3}) {
+        MapConfig c = query_config(UnknownPolicy::kOccupiedNearVehicle);
+        c.unknown_inflation_radius = inflation;
+        // Every voxel around is known free except one.
+        auto map = test::make_map<SmallMap>(c, vehicle);
+        const CellIndex u = map->grid().cell_of(unknown);
+        for (int x = -30; x <= 30; ++x)
+            for (int y = -30; y <= 30; ++y)
+                for (int z = 0; z < map->levels(); ++z) {
+                    const CellIndex cell{u.x + x, u.y + y, z};
+                    if (x == 0 && y == 0 && z == u.z) continue;
+                    const Eigen::Vector3d centre = map->grid().center_of(cell);
+                    map->mark_free(Eigen::AlignedBox3d(centre, centre));
+                }
+        ASSERT_TRUE(map->set_vehicle_position(vehicle));
+        ASSERT_EQ(map->voxel_state(unknown), VoxelState::kUnknown);
+        EXPECT_FALSE(map->is_free(unknown));
+        const Eigen::Vector3d within = unknown + Eigen::Vector3d(-0.2, 0.1, 0.0);  // 0.22 m
+        const Eigen::Vector3d beyond = unknown + Eigen::Vector3d(-0.3, 0.2, 0.1);  // 0.37 m
+        EXPECT_EQ(map->is_free(within), inflation == 0.0) << inflation;
+        EXPECT_TRUE(map->is_free(beyond)) << inflation;
+        const Eigen::AlignedBox3d box_within(unknown + Eigen::Vector3d(-0.3, 0.05, -0.05),
+                                             unknown + Eigen::Vector3d(-0.2, 0.15, 0.05));
+        EXPECT_EQ(map->is_box_free(box_within), inflation == 0.0) << inflation;
+        EXPECT_EQ(map->is_segment_free(vehicle, within), inflation == 0.0) << inflation;
+        // Far from the vehicle the same voxel blocks nothing, not even itself.
+        ASSERT_TRUE(map->set_vehicle_position(vehicle - Eigen::Vector3d(2.0, 0.0, 0.0)));
+        EXPECT_TRUE(map->is_free(unknown)) << inflation;
+        EXPECT_TRUE(map->is_free(within)) << inflation;
+    }
 }
 
 }  // namespace
