@@ -38,6 +38,11 @@ class TargetPrediction {
     Timestamp reference() const { return reference_; }
     Timestamp valid_from() const { return valid_from_; }
     Timestamp valid_until() const { return valid_until_; }
+    // `t` moved into [valid_from, valid_until]: where the prediction holds the target at a time
+    // before its span or after it.
+    Timestamp clamp_time(Timestamp t) const {
+        return t < valid_from_ ? valid_from_ : (t > valid_until_ ? valid_until_ : t);
+    }
     int degree() const { return degree_; }
     const Coefficients& coefficients() const { return coefficients_; }
 

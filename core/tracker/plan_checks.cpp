@@ -34,7 +34,7 @@ double min_target_distance(const traj::TrajectoryView& trajectory, Timestamp sta
     if (!prediction.has_value()) return best;
     trajectory.sample(step, 100000, [&](double t, std::size_t, const traj::KinematicState& s) {
         Timestamp when = start + Duration::from_seconds(t);
-        when = std::min(std::max(when, prediction.valid_from()), prediction.valid_until());
+        when = prediction.clamp_time(when);
         const Eigen::Vector3d target = prediction.position(when);
         best = std::min(best, (s.p - target).head<2>().norm());
         return true;

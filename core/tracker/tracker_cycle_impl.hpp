@@ -266,8 +266,7 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
     // nearer (walking at the vehicle), it must at least do better than flying on would.
     double flying_on = std::numeric_limits<double>::infinity();
     committed_.sample(start_time, 0.05, 200, [&](Timestamp t, const traj::KinematicState& s) {
-        const Timestamp clamped =
-            std::min(std::max(t, prediction.valid_from()), prediction.valid_until());
+        const Timestamp clamped = prediction.clamp_time(t);
         flying_on = std::min(flying_on, (prediction.position(clamped) - s.p).head<2>().norm());
         return true;
     });

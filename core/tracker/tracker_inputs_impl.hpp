@@ -109,8 +109,7 @@ map::IntegrationReport Tracker<Caps>::on_depth_frame(map::DepthFrame& frame) {
     const predict::TargetPrediction& prediction = current_prediction();
     frame.target.enabled = prediction.has_value();
     if (frame.target.enabled) {
-        const Timestamp t =
-            std::min(std::max(frame.stamp, prediction.valid_from()), prediction.valid_until());
+        const Timestamp t = prediction.clamp_time(frame.stamp);
         frame.target.center = prediction.position(t);
     }
     map_.recenter(frame.body.position);
@@ -131,9 +130,7 @@ double Tracker<Caps>::wanted_yaw(Timestamp now, const traj::KinematicState& s) c
     Eigen::Vector3d target = last_seen_;
     if (prediction.has_value()) {
         // Lost: where the prediction last put the target, which is where re-location goes.
-        const Timestamp t =
-            ready ? now
-                  : std::min(std::max(now, prediction.valid_from()), prediction.valid_until());
+        const Timestamp t = ready ? now : prediction.clamp_time(now);
         target = prediction.position(t);
     }
     const Eigen::Vector3d to_target = target - s.p;
@@ -147,11 +144,7 @@ double Tracker<Caps>::wanted_yaw(Timestamp now, const traj::KinematicState& s) c
     if (!ready &&
         (state_ == TrackerState::kHold || (state_ == TrackerState::kRelocating && slow && arrived)))
         return wrap_angle(current + 1.0);
-    if (!target_known) {
-        return s.v.head<2>().norm() >= config_.yaw_along_speed
-                   ? heading_of(s.v.x(), s.v.y(), current, 0.3)
-                   : current;
-    }
+    if (!target_known) return slow ? current : heading_of(s.v.x(), s.v.y(), current, 0.3);
     const double towards_target = heading_of(to_target.x(), to_target.y(), current, 0.3);
     if (slow) return towards_target;
     // Along the trajectory, turned just enough that the target stays inside the camera
