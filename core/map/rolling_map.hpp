@@ -15,11 +15,13 @@
 //   (default 1.0 m) of the vehicle's last known position, and as free beyond it. The argument:
 //   the plan is recomputed at 15-20 Hz and the camera sees 4.5 m ahead, so unknown space
 //   farther away than the stopping distance (about 0.9 m at 3 m/s and 5 m/s^2) will be observed
-//   before the vehicle gets there; unknown space nearer than that cannot be. Three things keep
+//   before the vehicle gets there; unknown space nearer than that cannot be. Two things keep
 //   the near region mostly known, so sideways planning still works: the known-free bubble at
-//   take-off (free_bubble_radius, default 1.0 m = the near radius), the vehicle's own body
-//   clearing unknown voxels it occupies at each frame (clear_footprint), and the fact that
-//   space beside the vehicle was in front of it, and observed, a moment earlier.
+//   take-off (free_bubble_radius, default 1.0 m = the near radius) and the fact that space
+//   beside the vehicle was in front of it, and observed, a moment earlier. (clear_footprint,
+//   off on every board, frees the unknown voxels inside the body at each frame;
+//   unknown_inflation_radius, 0 on every board, makes near unknown voxels block their
+//   surroundings as occupied ones do.)
 //   Trajectory validation should still check the committed trajectory against this map.
 #pragma once
 
