@@ -12,6 +12,9 @@ message(STATUS "Kestrel board: ${KESTREL_BOARD}")
 
 option(KESTREL_BUILD_TESTS "Build unit tests" ON)
 option(KESTREL_BUILD_BENCH "Build kestrel_bench" ON)
+# The desk side: simulator, HIL host, replay tool, benchmarks and their tests. The cross presets
+# turn it off: they build what flies and the tests of what flies.
+option(KESTREL_BUILD_SIM "Build the simulator and everything that needs it" ON)
 option(KESTREL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 set(CMAKE_CXX_STANDARD 17)

@@ -15,15 +15,20 @@ function(kestrel_test_area area)
   if(NOT sources)
     return()
   endif()
+  # Without the simulator (cross presets) an area keeps only the files that do not need it.
+  if(NOT KESTREL_BUILD_SIM)
+    list(REMOVE_ITEM sources ${KESTREL_DESK_TEST_SOURCES})
+  endif()
   set(target kestrel_test_${area})
   add_executable(${target} ${sources} $<TARGET_OBJECTS:kestrel_alloc_guard>)
-  target_link_libraries(${target} PRIVATE kestrel_core kestrel_hal kestrel_platform kestrel_alloc_guard
-                        GTest::gtest GTest::gtest_main ${ARGN})
+  target_link_libraries(${target} PRIVATE kestrel_core kestrel_hal kestrel_platform kestrel_sim_world
+                        kestrel_alloc_guard GTest::gtest GTest::gtest_main ${ARGN})
   target_compile_definitions(${target} PRIVATE
     KESTREL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     KESTREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # GCC flags uninitialised reads inside Eigen expression templates on 32-bit Arm; false positives.
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-maybe-uninitialized)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   # Discovery at test time keeps cross builds from running target binaries while building.
   gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
     TEST_FILTER "-*Slow*" PROPERTIES LABELS "${area}")
@@ -31,17 +36,27 @@ function(kestrel_test_area area)
     TEST_FILTER "*Slow*" PROPERTIES LABELS "${area};slow")
 endfunction()
 
-foreach(area base math qp predict sim map search corridor traj backend sched tracker link hil wcet
-             fault fuzz replay)
-  kestrel_test_area(${area})
+# Areas testing what flies build everywhere; the simulator's areas only with KESTREL_BUILD_SIM.
+set(KESTREL_DESK_TEST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/hil/mavlink_vehicle_test.cpp")
+set(flight_areas base math qp predict map search corridor traj backend sched tracker link hil wcet
+                 fuzz)
+set(desk_areas)
+set(sim_library)
+if(KESTREL_BUILD_SIM)
+  set(desk_areas sim fault replay)
+  set(sim_library kestrel_simulation)
+endif()
+foreach(area ${flight_areas} ${desk_areas})
+  kestrel_test_area(${area} ${sim_library})
 endforeach()
-
-target_link_libraries(kestrel_test_sim PRIVATE kestrel_track_suite)
 kestrel_test_area(camera kestrel_camera)
+if(KESTREL_BUILD_SIM)
+  target_link_libraries(kestrel_test_sim PRIVATE kestrel_track_suite)
+endif()
 
 # Areas with build pieces of their own (fixture runners, fuzz targets) keep them in a
 # CMakeLists.txt inside their folder.
-foreach(area wcet fault fuzz replay)
+foreach(area wcet ${desk_areas} fuzz)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     add_subdirectory(${area})
   endif()
@@ -49,19 +64,21 @@ endforeach()
 
 # A short lockstep HIL mission: kestrel_hil_host (always the host build) against kestrel_flight
 # over a pseudo-terminal and a Unix socket; in cross builds the flight side runs under qemu.
-if(NOT CMAKE_CROSSCOMPILING)
+if(NOT CMAKE_CROSSCOMPILING AND KESTREL_BUILD_SIM)
   add_test(NAME hil.mission COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/hil/run_hil_mission.sh"
            $<TARGET_FILE:kestrel_hil_host> $<TARGET_FILE:kestrel_flight>)
-else()
+elseif(CMAKE_CROSSCOMPILING)
   set(KESTREL_HIL_HOST "${PROJECT_SOURCE_DIR}/build/host/bin/kestrel_hil_host" CACHE FILEPATH
       "the host build's kestrel_hil_host, for the cross HIL test")
   add_test(NAME hil.mission COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/hil/run_hil_mission.sh"
            "${KESTREL_HIL_HOST}" $<TARGET_FILE:kestrel_flight> ${CMAKE_CROSSCOMPILING_EMULATOR})
 endif()
-set_tests_properties(hil.mission PROPERTIES LABELS hil TIMEOUT 300
-                     ENVIRONMENT "HIL_DURATION=4;HIL_MIN_TRACKING=0.6")
+if(TEST hil.mission)
+  set_tests_properties(hil.mission PROPERTIES LABELS hil TIMEOUT 300
+                       ENVIRONMENT "HIL_DURATION=4;HIL_MIN_TRACKING=0.6")
+endif()
 # On the host the flight side's log must also replay identically (docs/flight_log.md).
-if(NOT CMAKE_CROSSCOMPILING)
+if(TEST hil.mission AND NOT CMAKE_CROSSCOMPILING)
   set_property(TEST hil.mission APPEND PROPERTY ENVIRONMENT "HIL_REPLAY=$<TARGET_FILE:kestrel_replay>")
 endif()
 
@@ -76,10 +93,10 @@ endif()
 
 # MAVLink interoperability against node-mavlink (an independent implementation, pinned in
 # tests/interop/package-lock.json and installed by scripts/setup.sh). Host only: node runs here.
-add_executable(mavlink_interop_tool interop/mavlink_interop_tool.cpp)
-target_link_libraries(mavlink_interop_tool PRIVATE kestrel_platform nlohmann_json::nlohmann_json)
 find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE AND NOT CMAKE_CROSSCOMPILING)
+  add_executable(mavlink_interop_tool interop/mavlink_interop_tool.cpp)
+  target_link_libraries(mavlink_interop_tool PRIVATE kestrel_platform nlohmann_json::nlohmann_json)
   add_test(NAME interop.kestrel_to_node
            COMMAND "${NODE_EXECUTABLE}" check_kestrel_frames.js $<TARGET_FILE:mavlink_interop_tool>
                    "${CMAKE_CURRENT_BINARY_DIR}/interop_k2n"

@@ -7,8 +7,20 @@ foreach(name ${KESTREL_FUZZ_TARGETS})
   list(APPEND fuzz_target_sources "${CMAKE_CURRENT_SOURCE_DIR}/targets/${name}.cpp")
 endforeach()
 
+# Only the platform sources the targets reach (the scenario parser and builder, SHA-256), not all
+# of the platform libraries: the clang + sanitizer build counts in CI's time, and the cross builds
+# have no simulator library.
+set(platform_dir "${PROJECT_SOURCE_DIR}/platform_linux")
+set(fuzz_platform_sources "${platform_dir}/sim/scenario_parse.cpp"
+  "${platform_dir}/sim/scenario_build.cpp" "${platform_dir}/sim/fault_parse.cpp"
+  "${platform_dir}/sim/waypoint_target.cpp"
+  "${platform_dir}/sim/target_motion.cpp" "${platform_dir}/sim/target_path.cpp")
+
 if(TARGET kestrel_test_fuzz)
   target_sources(kestrel_test_fuzz PRIVATE ${fuzz_target_sources})
+  if(NOT KESTREL_BUILD_SIM)
+    target_sources(kestrel_test_fuzz PRIVATE ${fuzz_platform_sources})
+  endif()
   target_include_directories(kestrel_test_fuzz PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/targets")
   target_compile_definitions(kestrel_test_fuzz PRIVATE
     KESTREL_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
@@ -19,19 +31,13 @@ if(KESTREL_FUZZ)
   add_library(kestrel_fuzz_targets OBJECT ${fuzz_target_sources})
   target_include_directories(kestrel_fuzz_targets PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/targets")
   target_compile_options(kestrel_fuzz_targets PRIVATE -Wall -Wextra -Werror)
-  # Only the platform sources the targets reach (the scenario parser and builder, SHA-256),
-  # not all of kestrel_platform: the clang + sanitizer build counts in CI's time.
-  set(platform_dir "${PROJECT_SOURCE_DIR}/platform_linux")
-  target_sources(kestrel_fuzz_targets PRIVATE
-    "${platform_dir}/link/sha256_mbedtls.cpp" "${platform_dir}/sim/scenario_parse.cpp"
-    "${platform_dir}/sim/scenario_build.cpp" "${platform_dir}/sim/fault_parse.cpp"
-    "${platform_dir}/sim/world.cpp" "${platform_dir}/sim/waypoint_target.cpp"
-    "${platform_dir}/sim/target_motion.cpp" "${platform_dir}/sim/target_path.cpp")
+  target_sources(kestrel_fuzz_targets PRIVATE "${platform_dir}/link/sha256_mbedtls.cpp"
+                 ${fuzz_platform_sources})
   target_include_directories(kestrel_fuzz_targets PUBLIC "${PROJECT_SOURCE_DIR}")
   target_include_directories(kestrel_fuzz_targets PRIVATE "${MBEDTLS_INCLUDE_DIR}")
   target_compile_definitions(kestrel_fuzz_targets PUBLIC
     KESTREL_BOARD_PARAMS="${KESTREL_BOARD_DIR}/defaults.params")
-  target_link_libraries(kestrel_fuzz_targets PUBLIC kestrel_core kestrel_hal
+  target_link_libraries(kestrel_fuzz_targets PUBLIC kestrel_core kestrel_hal kestrel_sim_world
                         nlohmann_json::nlohmann_json "${MBEDCRYPTO_LIBRARY}")
   foreach(name ${KESTREL_FUZZ_TARGETS})
     set(exe kestrel_fuzz_${name})

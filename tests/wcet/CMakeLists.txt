@@ -4,7 +4,8 @@ file(GLOB wcet_fixture_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fi
 add_library(kestrel_wcet_fixtures STATIC ${wcet_fixture_sources})
 target_link_libraries(kestrel_wcet_fixtures PUBLIC kestrel_core kestrel_hal kestrel_platform)
 target_include_directories(kestrel_wcet_fixtures PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
-target_compile_options(kestrel_wcet_fixtures PRIVATE -Wall -Wextra -Werror -Wno-maybe-uninitialized)
+target_compile_options(kestrel_wcet_fixtures PRIVATE -Wall -Wextra -Werror
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 target_link_libraries(kestrel_test_wcet PRIVATE kestrel_wcet_fixtures)
 
