@@ -52,30 +52,43 @@ work=${KESTREL_FUZZ_WORK:-/tmp/kestrel-fuzz-${USER:-$(id -un)}}
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 failed=()
-for t in "${targets[@]}"; do
-  corpus=tests/fuzz/corpus/$t
-  scratch=$work/$t
+# As many targets at a time as there are cores (each has a core for its whole time); each
+# target's output is printed once its batch is done.
+fuzz_target() {  # fuzz_target NAME: fuzzes it, merges if asked; exit status 1 on a finding
+  local t=$1 corpus=tests/fuzz/corpus/$1 scratch=$work/$1 start=$SECONDS
   mkdir -p "$scratch/new" "$corpus"
   echo "=== fuzz $t: ${seconds} s from $(find "$corpus" -type f | wc -l) corpus inputs"
-  start=$SECONDS
   # The scratch directory comes first: libFuzzer writes new inputs into the first directory.
-  if "$build_dir/bin/kestrel_fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if ! "$build_dir/bin/kestrel_fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$scratch/" "$scratch/new" "$corpus" \
     >"$scratch/log.txt" 2>&1; then
-    grep -E "^stat::(number_of_executed_units|new_units_added|peak_rss_mb)" "$scratch/log.txt" || true
-    echo "fuzz $t: ok ($((SECONDS - start)) s)"
-  else
     tail -n 40 "$scratch/log.txt"
     echo "fuzz $t: FAILED; inputs: $(ls "$scratch"/crash-* "$scratch"/timeout-* "$scratch"/leak-* \
       "$scratch"/oom-* 2>/dev/null | tr '\n' ' ')"
-    failed+=("$t")
-    continue
+    return 1
   fi
+  grep -E "^stat::(number_of_executed_units|new_units_added|peak_rss_mb)" "$scratch/log.txt" || true
+  echo "fuzz $t: ok ($((SECONDS - start)) s)"
   if [[ $update -eq 1 ]]; then
+    local before
     before=$(find "$corpus" -type f | wc -l)
     "$build_dir/bin/kestrel_fuzz_$t" -merge=1 "$corpus" "$scratch/new" >"$scratch/merge.txt" 2>&1
     echo "fuzz $t: corpus $before -> $(find "$corpus" -type f | wc -l) inputs"
   fi
+}
+
+mkdir -p "$work"
+for ((first = 0; first < ${#targets[@]}; first += jobs)); do
+  batch=("${targets[@]:first:jobs}")
+  pids=()
+  for t in "${batch[@]}"; do
+    fuzz_target "$t" >"$work/$t.out" 2>&1 &
+    pids+=($!)
+  done
+  for i in "${!batch[@]}"; do
+    wait "${pids[$i]}" || failed+=("${batch[$i]}")
+    cat "$work/${batch[$i]}.out"
+  done
 done
 
 if [[ ${#failed[@]} -gt 0 ]]; then
