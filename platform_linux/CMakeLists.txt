@@ -75,7 +75,8 @@ target_link_libraries(kestrel_replay PRIVATE kestrel_simulation)
 
 # The Table II tracking campaign (kestrel_bench track), also exercised by the sim tests; it
 # needs no benchmark library, so it is built in every configuration.
-add_library(kestrel_track_suite STATIC bench/suite_track.cpp bench/bench_stats.cpp)
+add_library(kestrel_track_suite STATIC bench/suite_track.cpp bench/suite_track_options.cpp
+            bench/bench_stats.cpp)
 target_link_libraries(kestrel_track_suite PUBLIC kestrel_simulation)
 target_compile_options(kestrel_track_suite PRIVATE -Wall -Wextra -Werror)
 
@@ -83,6 +84,7 @@ if(KESTREL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp")
   list(REMOVE_ITEM bench_sources "${CMAKE_CURRENT_SOURCE_DIR}/bench/suite_track.cpp"
+       "${CMAKE_CURRENT_SOURCE_DIR}/bench/suite_track_options.cpp"
        "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_stats.cpp")
   add_executable(kestrel_bench ${bench_sources})
   target_link_libraries(kestrel_bench PRIVATE kestrel_simulation kestrel_track_suite

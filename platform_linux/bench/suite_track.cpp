@@ -36,24 +36,8 @@ constexpr const auto& kScenarios = sim::kTargetScenarios;
 constexpr int kScenarioCount = static_cast<int>(std::size(kScenarios));
 constexpr double kPaperTrackingRate[kScenarioCount] = {0.982, 0.914, 0.856};  // Table II
 constexpr double kPaperTotalMs[kScenarioCount] = {7.3, 13.8, 18.5};
-constexpr int kMaxMissions = 1000000;  // keeps the seeds of the scenarios apart
-constexpr double kUavMaxSpeed = 4.0;   // the paper does not state its own
+constexpr double kUavMaxSpeed = 4.0;  // the paper does not state its own
 constexpr double kUavMaxAccel = 5.0;
-constexpr const char* kFlags =
-    "flags: --scenario simple|medium|hard|all, --missions N, --quick, --shard i/n, "
-    "--missions-out FILE, --merge FILE..., --ground-truth-prediction, --duration S, --jobs N";
-
-struct Options {
-    std::vector<int> scenarios;  // indices into kScenarios
-    int missions = 200;
-    TrackShard shard;
-    std::string missions_out;
-    std::vector<std::string> merge;  // non-empty: merge these files, fly nothing
-    bool ground_truth = false;
-    double duration_s = 40.0;
-    int jobs = 1;
-};
-
 // One flown mission: what the rows need, and what a --missions-out line holds.
 struct MissionRecord {
     int scenario = 0;  // index into kScenarios
@@ -77,14 +61,6 @@ const char* protocol_name(bool ground_truth) {
     return ground_truth ? "ground_truth_prediction" : "closed_loop";
 }
 
-bool parse_int(const std::string& s, int lo, int hi, int& out) {
-    char* end = nullptr;
-    const long v = std::strtol(s.c_str(), &end, 10);
-    if (s.empty() || *end != '\0' || v < lo || v > hi) return false;
-    out = static_cast<int>(v);
-    return true;
-}
-
 std::vector<double> to_ms(const std::vector<std::int64_t>& us) {
     std::vector<double> ms;
     ms.reserve(us.size());
@@ -97,68 +73,7 @@ bool fail(std::string& error, std::string message) {
     return false;
 }
 
-bool is_value_flag(const std::string& flag) {
-    for (const char* f :
-         {"--scenario", "--missions", "--shard", "--missions-out", "--duration", "--jobs"})
-        if (flag == f) return true;
-    return false;
-}
-
-bool parse_options(const SuiteArgs& args, Options& o, std::string& error) {
-    bool quick = false, missions_set = false;
-    std::vector<std::string> run_flags;  // flags that make no sense with --merge
-    const std::vector<std::string>& a = args.extra;
-    for (int i = 0; i < kScenarioCount; ++i) o.scenarios.push_back(i);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        const std::string& flag = a[i];
-        if (flag != "--merge" && flag != "--quick") run_flags.push_back(flag);
-        if (flag == "--quick") {
-            quick = true;
-        } else if (flag == "--ground-truth-prediction") {
-            o.ground_truth = true;
-        } else if (flag == "--merge") {
-            while (i + 1 < a.size() && a[i + 1].rfind("--", 0) != 0) o.merge.push_back(a[++i]);
-            if (o.merge.empty()) return fail(error, "--merge expects at least one FILE");
-        } else if (!is_value_flag(flag)) {
-            return fail(error, "unknown flag " + flag);
-        } else if (i + 1 == a.size()) {
-            return fail(error, flag + " expects a value");
-        } else if (flag == "--scenario") {
-            const std::string& v = a[++i];
-            o.scenarios.clear();
-            for (int s = 0; s < kScenarioCount; ++s) {
-                if (v == "all" || v == kScenarios[s].name) o.scenarios.push_back(s);
-            }
-            if (o.scenarios.empty())
-                return fail(error, "--scenario expects simple|medium|hard|all, got `" + v + "`");
-        } else if (flag == "--missions") {
-            if (!parse_int(a[++i], 1, kMaxMissions, o.missions))
-                return fail(error,
-                            "--missions expects an integer in [1, 1000000], got `" + a[i] + "`");
-            missions_set = true;
-        } else if (flag == "--shard") {
-            if (!parse_track_shard(a[++i], o.shard, error)) return false;
-        } else if (flag == "--missions-out") {
-            o.missions_out = a[++i];
-        } else if (flag == "--duration") {
-            char* end = nullptr;
-            const std::string& v = a[++i];
-            o.duration_s = std::strtod(v.c_str(), &end);
-            if (v.empty() || *end != '\0' || !std::isfinite(o.duration_s) || o.duration_s <= 0.0)
-                return fail(error,
-                            "--duration expects a positive number of seconds, got `" + v + "`");
-        } else if (flag == "--jobs") {
-            if (!parse_int(a[++i], 1, 256, o.jobs))
-                return fail(error, "--jobs expects an integer in [1, 256], got `" + a[i] + "`");
-        }
-    }
-    if (!o.merge.empty() && !run_flags.empty())
-        return fail(error, "--merge combines files and flies nothing; it takes no " + run_flags[0]);
-    if (quick && !missions_set) o.missions = 3;
-    return true;
-}
-
-sim::Scenario mission_scenario(const Options& o, int scenario, int mission) {
+sim::Scenario mission_scenario(const TrackOptions& o, int scenario, int mission) {
     sim::Scenario s = sim::default_scenario();  // forest, arena, start 1.5 m behind the target
     s.name = std::string("track-") + kScenarios[scenario].name;
     s.seed = track_mission_seed(scenario, mission);
@@ -171,7 +86,7 @@ sim::Scenario mission_scenario(const Options& o, int scenario, int mission) {
     return s;
 }
 
-MissionRecord fly(const Options& o, const Params& params, int scenario, int mission) {
+MissionRecord fly(const TrackOptions& o, const Params& params, int scenario, int mission) {
     const sim::Scenario s = mission_scenario(o, scenario, mission);
     sim::MissionOptions options;
     options.ground_truth_prediction = o.ground_truth;
@@ -404,7 +319,7 @@ std::string clock_text(double seconds) {
 
 // Flies the selected missions on `jobs` threads; records come back in (scenario, mission) order
 // and are written to `out` (if open) in that order as soon as a prefix is complete.
-bool fly_all(const Options& o, const Params& params, std::ofstream* out,
+bool fly_all(const TrackOptions& o, const Params& params, std::ofstream* out,
              std::vector<MissionRecord>& records, std::string& error) {
     std::vector<std::pair<int, int>> work;
     for (const int s : o.scenarios)
@@ -462,19 +377,8 @@ bool fly_all(const Options& o, const Params& params, std::ofstream* out,
 }  // namespace
 
 std::uint64_t track_mission_seed(int scenario_index, int mission) {
-    return std::uint64_t(kMaxMissions) * std::uint64_t(scenario_index + 1) + std::uint64_t(mission);
-}
-
-bool parse_track_shard(const std::string& text, TrackShard& shard, std::string& error) {
-    const std::size_t slash = text.find('/');
-    int i = 0, n = 0;
-    if (slash == std::string::npos || !parse_int(text.substr(0, slash), 0, kMaxMissions, i) ||
-        !parse_int(text.substr(slash + 1), 1, kMaxMissions, n) || i >= n) {
-        error = "--shard expects i/n with 0 <= i < n, got `" + text + "`";
-        return false;
-    }
-    shard = TrackShard{i, n};
-    return true;
+    return std::uint64_t(kTrackMaxMissions) * std::uint64_t(scenario_index + 1) +
+           std::uint64_t(mission);
 }
 
 bool track_key_is_wall_clock(const std::string& key) {
@@ -484,10 +388,10 @@ bool track_key_is_wall_clock(const std::string& key) {
 
 int run_track_suite(const SuiteArgs& args, nlohmann::json& rows) {
     std::ostream& text = *args.text;
-    Options o;
+    TrackOptions o;
     std::string error;
-    if (!parse_options(args, o, error)) {
-        text << "track: " << error << "\n  " << kFlags << "\n";
+    if (!parse_track_options(args, o, error)) {
+        text << "track: " << error << "\n  " << kTrackFlags << "\n";
         return 2;
     }
     std::vector<MissionRecord> records;
@@ -503,9 +407,11 @@ int run_track_suite(const SuiteArgs& args, nlohmann::json& rows) {
         return 0;
     }
     Params params;
-    if (!platform::load_params_file(platform::board_params_path(), params, error)) {
+    const std::string params_path =
+        o.params_path.empty() ? platform::board_params_path() : o.params_path;
+    if (!platform::load_params_file(params_path, params, error)) {
         text << "track: " << error << "\n";
-        return 1;
+        return o.params_path.empty() ? 1 : 2;  // the board's own file, or the caller's
     }
     std::ofstream out;
     if (!o.missions_out.empty()) {
@@ -521,7 +427,7 @@ int run_track_suite(const SuiteArgs& args, nlohmann::json& rows) {
          << "; " << o.missions << " missions x " << o.duration_s << " s per scenario";
     if (o.shard.count > 1) text << ", shard " << o.shard.index << "/" << o.shard.count;
     text << "; UAV v_max " << kUavMaxSpeed << " a_max " << kUavMaxAccel << "; " << o.jobs
-         << " job(s)\n";
+         << " job(s); parameters " << params_path << "\n";
     if (!fly_all(o, params, out.is_open() ? &out : nullptr, records, error)) {
         text << "track: " << error << "\n";
         return 1;

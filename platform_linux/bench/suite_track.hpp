@@ -6,13 +6,15 @@
 // (the missions k with k % n == i), --missions-out FILE (one JSON line per mission, per-cycle
 // planning times included, so shards can be merged exactly), --merge FILE... (rows from such
 // files, nothing is flown), --ground-truth-prediction (the paper's protocol; default: closed
-// loop on Kestrel's own prediction), --duration S (40), --jobs N (1; rows do not depend on it).
+// loop on Kestrel's own prediction), --duration S (40), --jobs N (1; rows do not depend on it),
+// --params FILE (a parameter file in place of the board's defaults.params, as in kestrel_sim).
 #pragma once
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "suite_track_options.hpp"
 #include "suites.hpp"
 
 namespace kestrel::bench {
@@ -22,15 +24,6 @@ int run_track_suite(const SuiteArgs& args, nlohmann::json& rows);
 // The seed of mission `mission` of scenario `scenario_index` (kTargetScenarios order): the same
 // in every run and every shard.
 std::uint64_t track_mission_seed(int scenario_index, int mission);
-
-struct TrackShard {
-    int index = 0;
-    int count = 1;
-    bool contains(int mission) const { return mission % count == index; }
-};
-
-// Parses "i/n" with 0 <= i < n; on failure returns false and says why in `error`.
-bool parse_track_shard(const std::string& text, TrackShard& shard, std::string& error);
 
 // True for the row and mission-line keys that hold wall-clock figures (t_*_ms_*, wall_s,
 // sim_speed_x_real_time, cycles_us); every other field is deterministic.

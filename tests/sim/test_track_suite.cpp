@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "platform_linux/bench/suite_track.hpp"
+#include "platform_linux/common/params_file.hpp"
 
 namespace kestrel::bench {
 namespace {
@@ -196,6 +197,43 @@ TEST_F(TrackSuiteSlow, BadArgumentsRejectedWithAMessage) {
         EXPECT_NE(r.text.find(message), std::string::npos) << joined << "-> " << r.text;
         EXPECT_TRUE(r.rows.empty()) << joined;
     }
+}
+
+// --params FILE is read in place of the board's file: its errors name it, and a run says which
+// file it flew with.
+TEST(TrackParams, ErrorsNameTheGivenFile) {
+    {
+        std::ofstream bad(scratch("bad.params"));
+        bad << "# one unknown name\nno_such_param 1\n";
+    }
+    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+        {{"--params"}, "--params expects a value"},
+        {{"--params", scratch("missing.params")}, scratch("missing.params") + ": cannot open"},
+        {{"--params", scratch("bad.params")},
+         scratch("bad.params") + ":2: unknown parameter (no_such_param)"},
+        {{"--merge", scratch("any"), "--params", scratch("bad.params")}, "takes no --params"},
+    };
+    for (const auto& [flags, message] : cases) {
+        const SuiteRun r = run_track(flags);
+        EXPECT_EQ(r.rc, 2) << flags[0];
+        EXPECT_NE(r.text.find(message), std::string::npos) << flags[0] << " -> " << r.text;
+        EXPECT_TRUE(r.rows.empty());
+    }
+}
+
+TEST(TrackParams, RunFliesWithTheGivenFile) {
+    const std::string copy = scratch("board.params");
+    {
+        std::ifstream board(platform::board_params_path());
+        std::ofstream out(copy);
+        out << board.rdbuf();
+    }
+    const SuiteRun r =
+        run_track({"--scenario", "simple", "--missions", "1", "--duration", "1", "--params", copy});
+    EXPECT_EQ(r.rc, 0) << r.text;
+    EXPECT_NE(r.text.find("parameters " + copy), std::string::npos) << r.text;
+    ASSERT_EQ(r.rows.size(), 1u);
+    EXPECT_EQ(r.rows[0]["missions"], 1);
 }
 
 }  // namespace
