@@ -3,6 +3,8 @@
 # mbedTLS for SHA-256 (MAVLink 2 signing); Debian ships no CMake config for 2.28.
 find_path(MBEDTLS_INCLUDE_DIR mbedtls/sha256.h REQUIRED)
 find_library(MBEDCRYPTO_LIBRARY mbedcrypto REQUIRED)
+# zlib for CRC-32 (the flight log and the HIL socket protocol).
+find_package(ZLIB REQUIRED)
 
 # Two libraries: kestrel_platform is what the flight computer runs (files, the UART and clock, the
 # flight log, the flight side of HIL); kestrel_simulation is the desk side (the simulator, the HIL
@@ -18,7 +20,7 @@ add_library(kestrel_platform STATIC ${platform_sources})
 target_include_directories(kestrel_platform PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_include_directories(kestrel_platform PRIVATE "${MBEDTLS_INCLUDE_DIR}")
 target_link_libraries(kestrel_platform PUBLIC kestrel_core kestrel_hal nlohmann_json::nlohmann_json
-                      "${MBEDCRYPTO_LIBRARY}")
+                      "${MBEDCRYPTO_LIBRARY}" PRIVATE ZLIB::ZLIB)
 target_compile_definitions(kestrel_platform PUBLIC
   KESTREL_BOARD_PARAMS="${KESTREL_BOARD_DIR}/defaults.params")
 target_compile_options(kestrel_platform PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)

@@ -6,14 +6,14 @@ set -euo pipefail
 host_packages=(
   build-essential cmake ninja-build pkg-config ccache git file
   libeigen3-dev libccd-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
-  libmbedtls-dev libapriltag-dev clang-format-14 clang-14 libclang-rt-14-dev valgrind jq
+  libmbedtls-dev zlib1g-dev libapriltag-dev clang-format-14 clang-14 libclang-rt-14-dev valgrind jq
   qemu-user crossbuild-essential-arm64 crossbuild-essential-armhf
   python3 python3-numpy python3-cvxopt r-cran-quadprog
 )
 # Every library a cross build links, for each target architecture.
 # libapriltag-dev cannot be installed for two architectures (its CMake files clash); cross builds
 # link the runtime library and use the host package's headers (same version).
-cross_libraries=(libccd-dev libgtest-dev libbenchmark-dev libmbedtls-dev libapriltag3)
+cross_libraries=(libccd-dev libgtest-dev libbenchmark-dev libmbedtls-dev zlib1g-dev libapriltag3)
 cross_arches=(arm64 armhf)
 
 missing=()

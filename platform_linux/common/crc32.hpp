@@ -1,4 +1,4 @@
-// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320, as zlib's crc32): the one checksum of
+// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320), computed by zlib: the one checksum of
 // the HIL socket protocol and the flight log. Pass the previous result as `crc` to continue a
 // checksum over several pieces.
 #pragma once
