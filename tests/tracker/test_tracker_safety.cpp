@@ -1,6 +1,7 @@
 // What makes the tracker safe to fly: continuity at every stitch, the per-cycle collision check
-// of the committed trajectory, the geofence, the minimum distance to the person, rejected
-// detections, the scheduler's rates, and no heap in the steady state.
+// of the committed trajectory, escapes from an obstacle's margin, the geofence, the minimum
+// distance to the person, rejected detections, the scheduler's rates, and no heap in the steady
+// state.
 #include <gtest/gtest.h>
 
 #include "alloc_guard.hpp"
@@ -126,6 +127,31 @@ TEST(TrackerSafety, ObstacleOnTheCommittedPathIsCaughtWithinOneCycle) {
         << to_string(h.tracker().state());
     // Keeps flying without hitting it.
     h.run(3.0, [&] { EXPECT_TRUE(h.tracker().occupancy().is_free(h.vehicle().position)); });
+}
+
+// A short wall appears beside the vehicle, nearer than the obstacle margin: no planner starts
+// from inside a margin, so the tracker first moves out of it (an escape), never towards the wall,
+// and then tracks on past it.
+TEST(TrackerSafety, StartInsideAnObstaclesMarginEscapesAndTracksOn) {
+    Harness h;
+    take_off_and_track(h);
+    const double margin = h.tracker().config().map.inflation_radius;
+    const Eigen::Vector3d p = h.vehicle().position;
+    const double gap = 0.8 * margin;  // from the vehicle's centre to the wall
+    // The target walks along +x; the wall is to the vehicle's left and ends just ahead of it.
+    const Eigen::AlignedBox3d wall(Eigen::Vector3d(p.x() - 1.0, p.y() + gap, p.z() - 1.0),
+                                   Eigen::Vector3d(p.x() + 0.3, p.y() + gap + 0.2, p.z() + 1.0));
+    ASSERT_TRUE(h.tracker().occupancy().is_free(p));
+    h.add_wall(wall);
+    ASSERT_FALSE(h.tracker().occupancy().is_free(p));  // the vehicle is inside the margin now
+    const std::uint64_t escapes = h.tracker().counters().escapes;
+    double closest = 1e9;
+    h.run(3.0, [&] { closest = std::min(closest, wall.exteriorDistance(h.vehicle().position)); });
+    EXPECT_GT(h.tracker().counters().escapes, escapes);
+    EXPECT_GT(closest, gap - 0.05);  // never nearer the wall than where it started
+    EXPECT_TRUE(h.tracker().occupancy().is_free(h.vehicle().position));  // out of the margin
+    EXPECT_GT(h.vehicle().position.x(), wall.max().x() + margin);        // and past the wall
+    EXPECT_EQ(h.tracker().state(), TrackerState::kTracking);
 }
 
 TEST(TrackerSafety, NeverLeavesTheGeofence) {
