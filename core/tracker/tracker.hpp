@@ -245,3 +245,4 @@ class Tracker {
 
 #include "tracker/tracker_cycle_impl.hpp"
 #include "tracker/tracker_inputs_impl.hpp"
+#include "tracker/tracker_plan_impl.hpp"
