@@ -7,35 +7,25 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "platform_linux/common/json_fields.hpp"
+
 namespace kestrel::camera {
 namespace {
 
 using nlohmann::json;
-
-// A field error: carries the dotted path of the offending field.
-struct RigError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-[[noreturn]] void fail(const std::string& field, const std::string& expected) {
-    throw RigError(field + ": " + expected);
-}
+namespace json_fields = platform::json_fields;
+using json_fields::fail;
 
 void only_fields(const json& object, const std::string& path,
                  std::initializer_list<const char*> allowed) {
-    if (!object.is_object()) fail(path.empty() ? "(top level)" : path, "expected an object");
-    for (auto it = object.begin(); it != object.end(); ++it) {
-        bool known = false;
-        for (const char* name : allowed) known = known || it.key() == name;
-        if (!known) fail(path.empty() ? it.key() : path + "." + it.key(), "unknown field");
-    }
+    json_fields::check_known_fields(json_fields::object_at(object, path), path, allowed);
 }
 
 double number(const json& object, const std::string& path, const char* key, double fallback,
               double min, double max) {
     if (!object.contains(key)) return fallback;
     const json& v = object.at(key);
-    const std::string field = path + "." + key;
+    const std::string field = json_fields::join(path, key);
     if (!v.is_number()) fail(field, "expected a number");
     const double x = v.get<double>();
     if (!std::isfinite(x) || x < min || x > max) {
@@ -194,7 +184,7 @@ bool parse_sensor_rig(const std::string& content, const std::string& origin, Sen
         only_fields(root, "", {"target_cameras", "depth_camera"});
         if (root.contains("target_cameras")) read_target_cameras(root.at("target_cameras"), rig);
         if (root.contains("depth_camera")) read_depth_camera(root.at("depth_camera"), rig);
-    } catch (const RigError& e) {
+    } catch (const json_fields::FieldError& e) {
         error = origin + ": " + e.what();
         return false;
     } catch (const json::exception& e) {

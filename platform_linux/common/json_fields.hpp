@@ -1,13 +1,15 @@
-// Field-checked reading of JSON objects for the scenario file and its `faults` section: a field
-// error names the dotted path and what was expected, as `field `a.b[2].c`: expected ...`.
-// Thrown as FieldError inside the parsers; nothing throws past their public functions.
+// Field-checked reading of JSON objects for the JSON files Kestrel reads (the scenario file and
+// its `faults` section, the sensor rig): a field error names the dotted path and what was
+// expected, as `field `a.b[2].c`: expected ...`. Thrown as FieldError inside the parsers;
+// nothing throws past their public functions.
 #pragma once
 
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
-namespace kestrel::sim::json_fields {
+namespace kestrel::platform::json_fields {
 
 struct FieldError : std::runtime_error {
     using std::runtime_error::runtime_error;
@@ -32,4 +34,23 @@ inline const nlohmann::json& require(const nlohmann::json& obj, const char* key,
     return *it;
 }
 
-}  // namespace kestrel::sim::json_fields
+// `j` itself, or an "expected an object" error.
+inline const nlohmann::json& object_at(const nlohmann::json& j, const std::string& path) {
+    if (!j.is_object()) fail(path.empty() ? "(top level)" : path, "expected an object" + got(j));
+    return j;
+}
+
+// Unknown fields are errors: a typo must not silently become a default.
+inline void check_known_fields(const nlohmann::json& obj, const std::string& path,
+                               std::initializer_list<const char*> known) {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+        bool found = false;
+        for (const char* k : known) found = found || it.key() == k;
+        if (found) continue;
+        std::string list;
+        for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
+        fail(join(path, it.key()), "unknown field (known here: " + list + ")");
+    }
+}
+
+}  // namespace kestrel::platform::json_fields

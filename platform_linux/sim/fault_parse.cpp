@@ -4,12 +4,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "platform_linux/sim/json_fields.hpp"
+#include "platform_linux/common/json_fields.hpp"
 
 namespace kestrel::sim {
 
 namespace {
 
+namespace json_fields = platform::json_fields;
 using json_fields::fail;
 using json_fields::got;
 using json_fields::require;

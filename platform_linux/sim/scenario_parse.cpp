@@ -6,38 +6,23 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "platform_linux/common/json_fields.hpp"
 #include "platform_linux/sim/fault_parse.hpp"
-#include "platform_linux/sim/json_fields.hpp"
 #include "platform_linux/sim/scenario.hpp"
 
 namespace kestrel::sim {
 
 namespace {
 
+namespace json_fields = platform::json_fields;
+using json_fields::check_known_fields;
 using json_fields::fail;
 using json_fields::FieldError;
 using json_fields::got;
 using json_fields::join;
+using json_fields::object_at;
 using json_fields::require;
 using nlohmann::json;
-
-// Unknown fields are errors: a typo must not silently become a default.
-void check_keys(const json& obj, const std::string& path,
-                std::initializer_list<const char*> known) {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-        bool found = false;
-        for (const char* k : known) found = found || it.key() == k;
-        if (found) continue;
-        std::string list;
-        for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
-        fail(join(path, it.key()), "unknown field (known here: " + list + ")");
-    }
-}
-
-const json& object_at(const json& j, const std::string& path) {
-    if (!j.is_object()) fail(path, "expected an object" + got(j));
-    return j;
-}
 
 const json* find(const json& obj, const char* key) {
     const auto it = obj.find(key);
@@ -100,7 +85,7 @@ Obstacle parse_obstacle(const json& j, const std::string& path) {
     }
     Obstacle o;
     if (type == "cylinder") {
-        check_keys(j, path, {"type", "center", "radius", "z_min", "z_max"});
+        check_known_fields(j, path, {"type", "center", "radius", "z_min", "z_max"});
         o.shape = ObstacleShape::kCylinder;
         o.center = vec<2>(require(j, "center", path, kVec2), join(path, "center"), kVec2);
         o.radius = positive(require(j, "radius", path, "a number > 0"), join(path, "radius"));
@@ -110,7 +95,7 @@ Obstacle parse_obstacle(const json& j, const std::string& path) {
         if (!(o.z_max > o.z_min)) fail(join(path, "z_max"), "expected a number > z_min");
         return o;
     }
-    check_keys(j, path, {"type", "min", "max"});
+    check_known_fields(j, path, {"type", "min", "max"});
     const Eigen::Vector3d lo = vec<3>(require(j, "min", path, kVec3), join(path, "min"), kVec3);
     const Eigen::Vector3d hi = vec<3>(require(j, "max", path, kVec3), join(path, "max"), kVec3);
     if (!(hi.array() > lo.array()).all()) {
@@ -127,7 +112,7 @@ Obstacle parse_obstacle(const json& j, const std::string& path) {
 
 RandomForestSpec parse_forest(const json& j, const std::string& path) {
     object_at(j, path);
-    check_keys(j, path, {"count", "radius", "height", "min_gap"});
+    check_known_fields(j, path, {"count", "radius", "height", "min_gap"});
     RandomForestSpec f;
     if (const json* c = find(j, "count")) {
         if (!c->is_number_integer() || c->get<long long>() < 0 || c->get<long long>() > 100000) {
@@ -146,7 +131,7 @@ RandomForestSpec parse_forest(const json& j, const std::string& path) {
 WorldSpec parse_world(const json& j) {
     const std::string path = "world";
     object_at(j, path);
-    check_keys(j, path, {"bounds_min", "bounds_max", "obstacles", "random_forest"});
+    check_known_fields(j, path, {"bounds_min", "bounds_max", "obstacles", "random_forest"});
     WorldSpec w;
     w.bounds_min = vec<3>(require(j, "bounds_min", path, kVec3), "world.bounds_min", kVec3);
     w.bounds_max = vec<3>(require(j, "bounds_max", path, kVec3), "world.bounds_max", kVec3);
@@ -169,7 +154,7 @@ WorldSpec parse_world(const json& j) {
 TargetSpec parse_target(const json& j) {
     const std::string path = "target";
     object_at(j, path);
-    check_keys(j, path, {"waypoints", "random"});
+    check_known_fields(j, path, {"waypoints", "random"});
     const json* waypoints = find(j, "waypoints");
     const json* random = find(j, "random");
     if ((waypoints == nullptr) == (random == nullptr)) {
@@ -179,7 +164,7 @@ TargetSpec parse_target(const json& j) {
     if (random != nullptr) {
         const std::string rp = "target.random";
         object_at(*random, rp);
-        check_keys(*random, rp, {"mean_speed", "max_speed", "max_acc", "height"});
+        check_known_fields(*random, rp, {"mean_speed", "max_speed", "max_acc", "height"});
         t.kind = TargetSpec::Kind::kRandom;
         RandomTargetSpec& r = t.random;
         if (const json* x = find(*random, "mean_speed"))
@@ -215,7 +200,7 @@ TargetSpec parse_target(const json& j) {
 UavSpec parse_uav(const json& j) {
     const std::string path = "uav";
     object_at(j, path);
-    check_keys(j, path, {"start", "v_max", "a_max", "radius"});
+    check_known_fields(j, path, {"start", "v_max", "a_max", "radius"});
     UavSpec u;
     u.start = vec<3>(require(j, "start", path, kVec3), "uav.start", kVec3);
     if (const json* x = find(j, "v_max")) u.v_max = positive(*x, "uav.v_max");
@@ -227,7 +212,7 @@ UavSpec parse_uav(const json& j) {
 SensingSpec parse_sensing(const json& j) {
     const std::string path = "sensing";
     object_at(j, path);
-    check_keys(j, path, {"detection_noise_m", "dropout", "ground_truth_prediction"});
+    check_known_fields(j, path, {"detection_noise_m", "dropout", "ground_truth_prediction"});
     SensingSpec s;
     if (const json* x = find(j, "detection_noise_m")) {
         s.detection_noise_m = non_negative(*x, "sensing.detection_noise_m");
@@ -247,8 +232,8 @@ SensingSpec parse_sensing(const json& j) {
 
 Scenario parse_root(const json& root) {
     if (!root.is_object()) throw FieldError("expected a JSON object at the top level" + got(root));
-    check_keys(root, "",
-               {"name", "seed", "duration_s", "world", "target", "uav", "sensing", "faults"});
+    check_known_fields(
+        root, "", {"name", "seed", "duration_s", "world", "target", "uav", "sensing", "faults"});
     Scenario s;
     const json& name = require(root, "name", "", "a non-empty string");
     if (!name.is_string() || name.get<std::string>().empty()) {

@@ -65,31 +65,31 @@ void expect_error(const std::string& text, const std::string& expected_part) {
 TEST(SensorRig, BadFilesNameTheFieldAndWhatWasExpected) {
     const std::string camera = R"({"device": "/dev/video0", "intrinsics": [1, 1, 0, 0]})";
     expect_error("{", "not valid JSON");
-    expect_error(R"({"cameras": []})", "cameras: unknown field");
+    expect_error(R"({"cameras": []})", "field `cameras`: unknown field");
     expect_error(R"({"target_cameras": {"cameras": [{"device": "/dev/video0"}]}})",
-                 "target_cameras.cameras[0].intrinsics: required");
+                 "field `target_cameras.cameras[0].intrinsics`: required");
     expect_error(R"({"target_cameras": {"cameras": [{"intrinsics": [1, 1, 0, 0]}]}})",
-                 "target_cameras.cameras[0].device: required");
+                 "field `target_cameras.cameras[0].device`: required");
     expect_error(R"({"target_cameras": {"cameras": [{"device": "/dev/video0", "format": "rgb",
                  "intrinsics": [1, 1, 0, 0]}]}})",
-                 "target_cameras.cameras[0].format: expected \"grey\" or \"yuyv\"");
+                 "field `target_cameras.cameras[0].format`: expected \"grey\" or \"yuyv\"");
     expect_error(R"({"target_cameras": {"cameras": [{"device": "/dev/video0",
                  "intrinsics": [0, 1, 0, 0]}]}})",
                  "fx, fy > 0");
     expect_error(R"({"target_cameras": {"cameras": [{"device": "/dev/video0", "yaw": 3,
                  "intrinsics": [1, 1, 0, 0]}]}})",
-                 "target_cameras.cameras[0].yaw: unknown field");
+                 "field `target_cameras.cameras[0].yaw`: unknown field");
     expect_error(R"({"target_cameras": {"cameras": [)" + camera + "," + camera + "," + camera +
                      "," + camera + "]}}",
                  "at most 3 cameras");
     expect_error(
         R"({"target_cameras": {"cameras": [{"id": 1, "device": "a", "intrinsics": [1, 1, 0, 0]},
                  {"id": 1, "device": "b", "intrinsics": [1, 1, 0, 0]}]}})",
-        "target_cameras.cameras[1].id: duplicate camera id");
+        "field `target_cameras.cameras[1].id`: duplicate camera id");
     expect_error(R"({"target_cameras": {"tag_size_m": -1, "cameras": []}})",
-                 "target_cameras.tag_size_m: expected a number in");
+                 "field `target_cameras.tag_size_m`: expected a number in");
     expect_error(R"({"depth_camera": {"device": "/dev/video6"}})",
-                 "depth_camera.intrinsics: required");
+                 "field `depth_camera.intrinsics`: required");
 }
 
 TEST(SensorRig, AMissingFileIsAnError) {
