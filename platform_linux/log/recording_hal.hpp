@@ -131,4 +131,15 @@ class FlightRecorder {
     std::unique_ptr<RecordingObserver> observer_;
 };
 
+// Builds the flight stack over the recorder's decorators when there is a recorder (--log), else
+// over the plain hal objects: the one choice kestrel_sim and kestrel_flight both make.
+template <typename Stack>
+std::unique_ptr<Stack> make_stack(FlightRecorder* recorder, const hal::Clock& clock,
+                                  hal::AutopilotLink& link, hal::TargetCameras& cameras,
+                                  hal::DepthCamera* depth, hal::Log* log) {
+    if (recorder == nullptr) return std::make_unique<Stack>(clock, link, cameras, depth, log);
+    return std::make_unique<Stack>(recorder->clock(), recorder->link(), recorder->cameras(),
+                                   recorder->depth(), log);
+}
+
 }  // namespace kestrel::flightlog

@@ -137,10 +137,8 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
             throw std::runtime_error("flight log: " + log_error);
         flightlog::record_sim_world(flight_log->writer(), scenario.name, world);
     }
-    auto stack =
-        flight_log ? std::make_unique<Stack>(flight_log->clock(), flight_log->link(),
-                                             flight_log->cameras(), flight_log->depth(), &log)
-                   : std::make_unique<Stack>(clock, autopilot, faulty_cameras, &faulty_depth, &log);
+    auto stack = flightlog::make_stack<Stack>(flight_log.get(), clock, autopilot, faulty_cameras,
+                                              &faulty_depth, &log);
     if (stack->configure(config) != Status::kOk)
         throw std::runtime_error("the parameters do not make a valid tracker configuration");
     auto& tracker = stack->tracker();

@@ -292,10 +292,8 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    auto stack = logging ? std::make_unique<Stack>(flight_log.clock(), flight_log.link(),
-                                                   flight_log.cameras(), flight_log.depth(), &log)
-                         : std::make_unique<Stack>(clock, driver, cameras, depth,
-                                                   &log);  // the one allocation
+    auto stack = flightlog::make_stack<Stack>(logging ? &flight_log : nullptr, clock, driver,
+                                              cameras, depth, &log);  // the one allocation
     if (stack->configure(tracker_config) != Status::kOk) {
         std::cerr << "kestrel_flight: the task table or tracker configuration is invalid\n";
         return 2;
