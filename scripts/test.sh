@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Sets up (if needed), builds and runs every test: host, host with sanitizers, aarch64 under
-# qemu, and the armhf cross build (its tests under qemu too, skipping tests named *Slow*).
+# Sets up (if needed), builds and runs the tests: every test in the host build, all but *Slow* in
+# the sanitizer build, and the tests of what flies in the aarch64 and armhf builds under qemu.
 # Prints each ctest summary and how long every stage took; exits non-zero on any failure.
 set -uo pipefail
 cd "$(dirname "$0")/.."
