@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <string>
 
+#include "platform_linux/common/params_file.hpp"
 #include "wcet_fixture.hpp"
 
 namespace kestrel::wcet {
@@ -139,6 +141,25 @@ TEST(WcetFixtures, RepeatRunsGiveIdenticalCounters) {
                 << name << " " << a.counters[i].name;
         }
     }
+}
+
+// kestrel_wcet --params: the fixtures then read the given file, so the worst case under other
+// budgets can be measured; here the back-end's evaluation budget and its recovery attempt.
+TEST(WcetFixtures, AParamsFileSetsTheBudgetsTheFixturesRunUnder) {
+    const std::string path = ::testing::TempDir() + "wcet_small_budgets.params";
+    {
+        std::ifstream in(platform::board_params_path());
+        std::ofstream out(path);
+        out << in.rdbuf() << "\nbackend_max_evaluations 100\nbackend_recovery_attempts 0\n";
+    }
+    const WorkCounter board_budget = run_fixture("backend").counter("lbfgs_evaluations");
+    use_params_file(path);
+    const FixtureReport small = run_fixture("backend");
+    use_params_file("");
+    expect_within_budgets(small);
+    // One attempt instead of two, 100 evaluations per L-BFGS run instead of 200.
+    EXPECT_EQ(small.counter("lbfgs_evaluations").budget, board_budget.budget / 4);
+    EXPECT_EQ(run_fixture("backend").counter("lbfgs_evaluations").budget, board_budget.budget);
 }
 
 }  // namespace

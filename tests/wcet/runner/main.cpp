@@ -1,6 +1,7 @@
-// kestrel_wcet <fixture>|--list: sets the fixture up, runs its measured stage once between
-// callgrind client requests (run under `valgrind --tool=callgrind --instr-atstart=no`, only the
-// stage is counted), and prints the stage's work counters as one JSON object on stdout.
+// kestrel_wcet [--params FILE] <fixture>|--list: sets the fixture up (with FILE in place of the
+// board's defaults.params, to measure the worst case under other budgets), runs its measured stage
+// once between callgrind client requests (run under `valgrind --tool=callgrind --instr-atstart=no`,
+// only the stage is counted), and prints the stage's work counters as one JSON object on stdout.
 // Without valgrind the requests do nothing and the counters are still printed.
 #include <cstdio>
 #include <cstring>
@@ -39,8 +40,13 @@ __attribute__((noinline)) void run_measured(kestrel::wcet::Fixture& fixture) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc == 4 && std::strcmp(argv[1], "--params") == 0) {
+        kestrel::wcet::use_params_file(argv[2]);
+        argv += 2;
+        argc -= 2;
+    }
     if (argc != 2 || std::strcmp(argv[1], "--help") == 0) {
-        std::fprintf(stderr, "usage: kestrel_wcet <fixture>|--list\n");
+        std::fprintf(stderr, "usage: kestrel_wcet [--params FILE] <fixture>|--list\n");
         return 2;
     }
     if (std::strcmp(argv[1], "--list") == 0) {
