@@ -7,9 +7,9 @@ foreach(name ${KESTREL_FUZZ_TARGETS})
   list(APPEND fuzz_target_sources "${CMAKE_CURRENT_SOURCE_DIR}/targets/${name}.cpp")
 endforeach()
 
-# Only the platform sources the targets reach (the scenario parser and builder, SHA-256), not all
-# of the platform libraries: the clang + sanitizer build counts in CI's time, and the cross builds
-# have no simulator library.
+# The simulator sources the targets reach (the scenario parser and builder), compiled in directly
+# rather than through kestrel_simulation: the cross builds have no simulator library, and the
+# clang + sanitizer build of all of it would count in CI's time.
 set(platform_dir "${PROJECT_SOURCE_DIR}/platform_linux")
 set(fuzz_platform_sources "${platform_dir}/sim/scenario_parse.cpp"
   "${platform_dir}/sim/scenario_build.cpp" "${platform_dir}/sim/fault_parse.cpp"
