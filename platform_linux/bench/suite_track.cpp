@@ -33,9 +33,8 @@ namespace kestrel::bench {
 namespace {
 
 constexpr const auto& kScenarios = sim::kTargetScenarios;
-constexpr int kScenarioCount = static_cast<int>(std::size(kScenarios));
-constexpr double kPaperTrackingRate[kScenarioCount] = {0.982, 0.914, 0.856};  // Table II
-constexpr double kPaperTotalMs[kScenarioCount] = {7.3, 13.8, 18.5};
+constexpr double kPaperTrackingRate[kTrackScenarioCount] = {0.982, 0.914, 0.856};  // Table II
+constexpr double kPaperTotalMs[kTrackScenarioCount] = {7.3, 13.8, 18.5};
 constexpr double kUavMaxSpeed = 4.0;  // the paper does not state its own
 constexpr double kUavMaxAccel = 5.0;
 // One flown mission: what the rows need, and what a --missions-out line holds.
@@ -153,7 +152,7 @@ MissionRecord record_from_json(const nlohmann::json& j) {
     MissionRecord m;
     const std::string scenario = j.at("scenario").get<std::string>();
     m.scenario = -1;
-    for (int s = 0; s < kScenarioCount; ++s)
+    for (int s = 0; s < kTrackScenarioCount; ++s)
         if (scenario == kScenarios[s].name) m.scenario = s;
     if (m.scenario < 0) throw std::runtime_error("unknown scenario `" + scenario + "`");
     m.mission = j.at("mission").get<int>();
@@ -286,7 +285,7 @@ void rows_from_records(std::vector<MissionRecord> records, std::ostream& text,
          << std::setw(8) << "front" << std::setw(8) << "back" << std::setw(8) << "total"
          << std::setw(7) << "paper" << std::setw(9) << "tot p99" << std::setw(8) << "x real"
          << "\n";
-    for (int s = 0; s < kScenarioCount; ++s) {
+    for (int s = 0; s < kTrackScenarioCount; ++s) {
         std::vector<const MissionRecord*> ms;
         for (const MissionRecord& m : records)
             if (m.scenario == s) ms.push_back(&m);

@@ -2,9 +2,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <iterator>
-
-#include "platform_linux/sim/target_motion.hpp"
 
 namespace kestrel::bench {
 
@@ -14,8 +11,6 @@ const char* const kTrackFlags =
     "--params FILE";
 
 namespace {
-
-constexpr int kScenarioChoices = static_cast<int>(std::size(sim::kTargetScenarios));
 
 bool parse_int(const std::string& s, int lo, int hi, int& out) {
     char* end = nullptr;
@@ -43,7 +38,7 @@ bool parse_track_options(const SuiteArgs& args, TrackOptions& o, std::string& er
     bool quick = false, missions_set = false;
     std::vector<std::string> run_flags;  // flags that make no sense with --merge
     const std::vector<std::string>& a = args.extra;
-    for (int i = 0; i < kScenarioChoices; ++i) o.scenarios.push_back(i);
+    for (int i = 0; i < kTrackScenarioCount; ++i) o.scenarios.push_back(i);
     for (std::size_t i = 0; i < a.size(); ++i) {
         const std::string& flag = a[i];
         if (flag != "--merge" && flag != "--quick") run_flags.push_back(flag);
@@ -61,7 +56,7 @@ bool parse_track_options(const SuiteArgs& args, TrackOptions& o, std::string& er
         } else if (flag == "--scenario") {
             const std::string& v = a[++i];
             o.scenarios.clear();
-            for (int s = 0; s < kScenarioChoices; ++s) {
+            for (int s = 0; s < kTrackScenarioCount; ++s) {
                 if (v == "all" || v == sim::kTargetScenarios[s].name) o.scenarios.push_back(s);
             }
             if (o.scenarios.empty())

@@ -2,15 +2,19 @@
 #pragma once
 
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <vector>
 
+#include "platform_linux/sim/target_motion.hpp"
 #include "suites.hpp"
 
 namespace kestrel::bench {
 
 // Missions per scenario at most; it also keeps the seeds of the scenarios apart.
 constexpr int kTrackMaxMissions = 1000000;
+// The target scenarios flown (sim::kTargetScenarios: simple, medium, hard).
+constexpr int kTrackScenarioCount = static_cast<int>(std::size(sim::kTargetScenarios));
 
 struct TrackShard {
     int index = 0;
