@@ -57,6 +57,7 @@ class RollingMap final : public OccupancyQuery {
 
   public:
     using ColumnBits = std::conditional_t<(CellsZ <= 32), std::uint32_t, std::uint64_t>;
+    static constexpr std::int32_t kColumnBitCount = 8 * sizeof(ColumnBits);
     static constexpr std::size_t kCellsXY = CellsXY;
     static constexpr std::size_t kCellsZ = CellsZ;
     static constexpr std::size_t kColumns = CellsXY * CellsXY;

@@ -86,26 +86,29 @@ void RollingMap<N, Z, R>::set_voxel(const CellIndex& c, std::size_t v, std::int8
     if (was_occupied != now_occupied) apply_kernel(c, now_occupied ? 1 : -1, window_clip());
 }
 
+// By kernel columns: each is one contiguous run of counts along z, and its bit mask is written
+// once (a frame that turns thousands of voxels occupied spends most of its time here).
 template <std::size_t N, std::size_t Z, std::size_t R>
 void RollingMap<N, Z, R>::apply_kernel(const CellIndex& c, int delta, const Clip& clip) {
-    const std::int32_t reach = kernel_.reach();
-    const bool inside = c.x - reach >= clip.x0 && c.x + reach < clip.x1 && c.y - reach >= clip.y0 &&
-                        c.y + reach < clip.y1 && c.z - reach >= 0 && c.z + reach < levels_;
-    for (const KernelOffset& o : kernel_) {
-        const std::int32_t x = c.x + o.dx;
-        const std::int32_t y = c.y + o.dy;
-        const std::int32_t z = c.z + o.dz;
-        if (!inside &&
-            (x < clip.x0 || x >= clip.x1 || y < clip.y0 || y >= clip.y1 || z < 0 || z >= levels_)) {
-            continue;
-        }
+    for (const KernelColumn* k = kernel_.columns_begin(); k != kernel_.columns_end(); ++k) {
+        const std::int32_t x = c.x + k->dx;
+        const std::int32_t y = c.y + k->dy;
+        if (x < clip.x0 || x >= clip.x1 || y < clip.y0 || y >= clip.y1) continue;
+        const std::int32_t z0 = std::max(c.z - k->half_height, 0);
+        const std::int32_t z1 = std::min(c.z + k->half_height, levels_ - 1);
         const std::size_t column = column_index(x, y);
-        const std::size_t v = column * Z + static_cast<std::size_t>(z);
-        const auto bit = static_cast<ColumnBits>(ColumnBits{1} << z);
+        std::uint16_t* counts = inflation_count_.data() + column * Z;
         if (delta > 0) {
-            if (inflation_count_[v]++ == 0) inflated_bits_[column] |= bit;
+            // Every incremented count is positive afterwards: the run's levels are inflated.
+            for (std::int32_t z = z0; z <= z1; ++z) ++counts[z];
+            const ColumnBits run = static_cast<ColumnBits>(
+                (~ColumnBits{0} >> (kColumnBitCount - 1 - (z1 - z0))) << z0);
+            inflated_bits_[column] |= run;
         } else {
-            if (--inflation_count_[v] == 0) inflated_bits_[column] &= static_cast<ColumnBits>(~bit);
+            ColumnBits cleared = 0;  // levels whose count reached zero
+            for (std::int32_t z = z0; z <= z1; ++z)
+                cleared |= static_cast<ColumnBits>(static_cast<ColumnBits>(--counts[z] == 0) << z);
+            inflated_bits_[column] &= static_cast<ColumnBits>(~cleared);
         }
     }
 }
