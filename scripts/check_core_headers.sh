@@ -4,7 +4,7 @@
 # fails this check, which ctest runs as base.core_header_policy.
 set -euo pipefail
 root="${1:-$(cd "$(dirname "$0")/.." && pwd)}"
-allowed='^(algorithm|array|cassert|cfloat|charconv|climits|cmath|cstddef|cstdint|cstring|initializer_list|iterator|limits|new|numeric|type_traits|utility|Eigen/.*|ccd/.*)$'
+allowed='^(algorithm|array|atomic|cassert|cfloat|charconv|climits|cmath|cstddef|cstdint|cstring|initializer_list|iterator|limits|new|numeric|type_traits|utility|Eigen/.*|ccd/.*)$'
 status=0
 while IFS= read -r -d '' file; do
   while IFS= read -r line; do

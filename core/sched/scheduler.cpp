@@ -1,5 +1,7 @@
 #include "sched/scheduler.hpp"
 
+#include <algorithm>
+
 namespace kestrel::sched {
 
 namespace {
@@ -15,21 +17,24 @@ std::size_t lateness_bucket(std::int64_t ticks_late) {
 }  // namespace
 
 Status SchedulerBase::configure(const TaskSpec* table, std::size_t count, std::uint32_t tick_hz,
-                                std::uint32_t tick_budget_us) {
+                                const std::array<std::uint32_t, kMaxLanes>& lane_budget_us) {
     if (table == nullptr || count > capacity_ || tick_hz == 0 || tick_hz > 1'000'000) {
         return Status::kInvalidArgument;
     }
     const std::uint32_t period_us = 1'000'000 / tick_hz;
-    const std::uint32_t budget = tick_budget_us == 0 ? period_us : tick_budget_us;
+    std::array<std::uint32_t, kMaxLanes> budgets{};
+    for (std::size_t l = 0; l < kMaxLanes; ++l)
+        budgets[l] = lane_budget_us[l] == 0 ? period_us : lane_budget_us[l];
     for (std::size_t i = 0; i < count; ++i) {
         const TaskSpec& t = table[i];
-        if (t.task == nullptr || t.rate_hz == 0 || t.rate_hz > tick_hz || t.budget_us > budget) {
+        if (t.task == nullptr || t.rate_hz == 0 || t.rate_hz > tick_hz || t.lane >= kMaxLanes ||
+            t.budget_us > budgets[t.lane]) {
             return Status::kInvalidArgument;
         }
     }
     count_ = count;
     tick_period_ = Duration::from_us(period_us);
-    tick_budget_us_ = budget;
+    lane_budget_us_ = budgets;
     for (std::size_t i = 0; i < count; ++i) {
         specs_[i] = table[i];
         order_[i] = i;
@@ -44,7 +49,7 @@ Status SchedulerBase::configure(const TaskSpec* table, std::size_t count, std::u
         }
         order_[j] = moving;
     }
-    started_ = false;
+    lane_started_ = {};
     reset_stats();
     return Status::kOk;
 }
@@ -61,28 +66,41 @@ const TaskStats& SchedulerBase::stats(std::size_t i) const {
 
 void SchedulerBase::reset_stats() {
     for (std::size_t i = 0; i < count_; ++i) stats_[i] = TaskStats{};
-    tick_stats_ = TickStats{};
+    tick_stats_ = {};
 }
 
-void SchedulerBase::tick() {
+void SchedulerBase::tick() { run_tick(kAllLanes); }
+
+void SchedulerBase::tick_lane(std::uint8_t lane) {
+    if (lane < kMaxLanes) run_tick(lane);
+}
+
+void SchedulerBase::run_tick(int lane) {
     const Timestamp now = clock_.now();
     const Timestamp tick_start = stopwatch().now();
-    if (!started_) {
-        // Every task is due on the first tick; phases then follow from the rates alone.
-        for (std::size_t i = 0; i < count_; ++i) next_due_[i] = now;
-        started_ = true;
+    // Every task is due on its lane's first tick; phases then follow from the rates alone. Each
+    // lane keeps its own flag, so two lanes ticked by two threads never write the same data.
+    for (std::size_t l = 0; l < kMaxLanes; ++l) {
+        if (lane != kAllLanes && static_cast<int>(l) != lane) continue;
+        if (lane_started_[l]) continue;
+        for (std::size_t i = 0; i < count_; ++i) {
+            if (specs_[i].lane == l) next_due_[i] = now;
+        }
+        lane_started_[l] = true;
     }
-    std::int64_t remaining_us = tick_budget_us_;
+    std::array<std::int64_t, kMaxLanes> remaining_us{};
+    for (std::size_t l = 0; l < kMaxLanes; ++l) remaining_us[l] = lane_budget_us_[l];
     for (std::size_t k = 0; k < count_; ++k) {
         const std::size_t i = order_[k];
         const TaskSpec& spec = specs_[i];
         TaskStats& stats = stats_[i];
+        if (lane != kAllLanes && spec.lane != lane) continue;
         if (now < next_due_[i]) continue;
-        if (static_cast<std::int64_t>(spec.budget_us) > remaining_us) {
+        if (static_cast<std::int64_t>(spec.budget_us) > remaining_us[spec.lane]) {
             ++stats.slips;
             continue;
         }
-        remaining_us -= spec.budget_us;
+        remaining_us[spec.lane] -= spec.budget_us;
         const std::int64_t ticks_late = (now - next_due_[i]).us() / tick_period_.us();
         ++stats.lateness[lateness_bucket(ticks_late)];
 
@@ -103,10 +121,18 @@ void SchedulerBase::tick() {
             ++stats.skipped_periods;
         }
     }
-    ++tick_stats_.ticks;
+    // A lane on its own is late when its tick outlasts the lane's budget (the planning lane's
+    // is many periods long); both lanes in one thread when the tick outlasts the period.
+    TickStats& ticks =
+        tick_stats_[lane == kAllLanes ? kControlLane : static_cast<std::size_t>(lane)];
+    const std::int64_t limit_us =
+        lane == kAllLanes ? tick_period_.us()
+                          : std::max<std::int64_t>(tick_period_.us(),
+                                                   lane_budget_us_[static_cast<std::size_t>(lane)]);
+    ++ticks.ticks;
     const std::int64_t tick_elapsed = (stopwatch().now() - tick_start).us();
-    if (tick_elapsed > tick_stats_.max_tick_us) tick_stats_.max_tick_us = tick_elapsed;
-    if (tick_elapsed > tick_period_.us()) ++tick_stats_.tick_overruns;
+    if (tick_elapsed > ticks.max_tick_us) ticks.max_tick_us = tick_elapsed;
+    if (tick_elapsed > limit_us) ++ticks.tick_overruns;
 }
 
 }  // namespace kestrel::sched

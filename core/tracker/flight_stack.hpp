@@ -2,16 +2,25 @@
 // table the scheduler runs. The flight binary, the simulator and the HIL all build this same
 // object over their own implementations of the hal interfaces.
 //
-// Tasks (rates and declared budgets from the board, table in make_table()):
-//   link      poll the vehicle state and link health into the tracker
-//   sense     depth frames into the map, target detections into the predictor
-//   plan      the tracker's planning cycle
-//   setpoint  sample the committed trajectory and send it
-//   health    forward the tracker's autopilot requests; report state changes
+// Tasks (rates and declared budgets from the board, table in flight_task_table()):
+//   control lane (every tick, short):
+//     link      poll the vehicle state and link health, hand them to the planning lane
+//     setpoint  sample the newest published snapshot's committed trajectory and send it
+//     health    forward the tracker's autopilot requests
+//   planning lane (long; its budget per tick is the plan period, the plan's deadline):
+//     plan      the tracker's planning cycle
+//     sense     depth frames into the map, target detections into the predictor
+// The lanes share nothing but three lock-free exchanges: vehicle states and link health to the
+// planning lane (each task first takes those stamped at or before its own release, so what it
+// sees does not depend on thread timing), the tracker's snapshot to the control lane after every
+// planning task, and the autopilot requests. tick() runs both lanes in one thread (simulator,
+// HIL, replay: bit-exact); tick_lane() runs one, for a thread per lane on the flight computer.
 #pragma once
 
 #include <array>
 
+#include "base/latest_value.hpp"
+#include "base/spsc_queue.hpp"
 #include "base/static_vector.hpp"
 #include "board_config.hpp"
 #include "hal/autopilot_link.hpp"
@@ -49,6 +58,29 @@ struct TaskRates {
 
 inline constexpr std::size_t kFlightTasks = 5;
 inline constexpr std::size_t kDetectionsPerPoll = 16;
+// Vehicle states buffered for the planning lane: 1.28 s of the link task at 200 Hz.
+inline constexpr std::size_t kLaneInputs = 256;
+
+// The one task table: names, lanes and priorities here, rates and budgets from `r`.
+// Tasks are given in table order: link, setpoint, plan, sense, health.
+inline std::array<sched::TaskSpec, kFlightTasks> flight_task_table(
+    const TaskRates& r, const std::array<sched::Task*, kFlightTasks>& tasks) {
+    return {{
+        {"link", tasks[0], r.link_hz, r.link_budget_us, 0, sched::kControlLane},
+        {"setpoint", tasks[1], r.setpoint_hz, r.setpoint_budget_us, 1, sched::kControlLane},
+        {"plan", tasks[2], r.plan_hz, r.plan_budget_us, 2, sched::kPlanningLane},
+        {"sense", tasks[3], r.sense_hz, r.sense_budget_us, 3, sched::kPlanningLane},
+        {"health", tasks[4], r.health_hz, r.health_budget_us, 4, sched::kControlLane},
+    }};
+}
+// Declared budget per tick of each lane: the control lane has the tick, the planning lane the
+// plan period (a plan must be published before the trajectory it stitches onto has moved on).
+inline std::array<std::uint32_t, sched::kMaxLanes> flight_lane_budgets(const TaskRates& r) {
+    return {1'000'000 / r.link_hz, 1'000'000 / r.plan_hz};
+}
+
+// Operator commands for a stack whose planning lane runs in its own thread (queue_command()).
+enum class StackCommand : std::uint8_t { kTakeoff, kStartTracking, kStopTracking, kLand };
 
 template <typename Caps>
 class FlightStack {
@@ -74,12 +106,35 @@ class FlightStack {
 
     Status configure(const TrackerConfig& config, const TaskRates& rates = TaskRates()) {
         if (tracker_.configure(config) != Status::kOk) return Status::kInvalidArgument;
-        make_table(rates);
-        return scheduler_.configure(table_.data(), table_.size(), rates.link_hz);
+        if (rates.link_hz == 0 || rates.plan_hz == 0) return Status::kInvalidArgument;
+        // The planning lane's tasks must both fit in the plan period, and a plan must stitch
+        // onto the committed trajectory no earlier than its deadline, when it is published.
+        const std::array<std::uint32_t, sched::kMaxLanes> lanes = flight_lane_budgets(rates);
+        if (std::uint64_t{rates.sense_budget_us} + rates.plan_budget_us > lanes[1] ||
+            config.replan_latency_s * rates.plan_hz < 1.0 - 1e-9) {
+            return Status::kInvalidArgument;
+        }
+        generator_.configure(config);
+        table_ = flight_task_table(
+            rates, {&link_task_, &setpoint_task_, &plan_task_, &sense_task_, &health_task_});
+        return scheduler_.configure(table_.data(), table_.size(), rates.link_hz,
+                                    flight_lane_budgets(rates));
     }
 
-    // One scheduler tick at the clock's time.
-    void tick() { scheduler_.tick(); }
+    // One tick of both lanes at the clock's time, in one thread. What was given to tracker()
+    // directly since the last tick (commands, an external prediction) is published first, as
+    // the setpoint would have seen it.
+    void tick() {
+        publish();
+        scheduler_.tick();
+    }
+    // One tick of one lane (sched::kControlLane or kPlanningLane), each from its own thread.
+    // With lanes in threads, tracker() belongs to the planning lane: give commands through
+    // queue_command().
+    void tick_lane(std::uint8_t lane) { scheduler_.tick_lane(lane); }
+    // Any thread but the planning lane's; applied at the planning lane's next task. False when
+    // the queue is full.
+    bool queue_command(StackCommand command) { return commands_.push(command); }
 
     TrackerType& tracker() { return tracker_; }
     const TrackerType& tracker() const { return tracker_; }
@@ -92,6 +147,10 @@ class FlightStack {
     void set_observer(CycleObserver* observer) { observer_ = observer; }
     std::uint64_t setpoint_send_failures() const { return setpoint_failures_; }
     std::uint64_t command_failures() const { return command_failures_; }
+    std::uint64_t setpoints() const { return generator_.setpoints(); }
+    // Exchange losses (a stalled planning lane): vehicle states and requests that did not fit.
+    std::uint64_t lane_inputs_dropped() const { return lane_inputs_.dropped(); }
+    std::uint64_t requests_dropped() const { return requests_.dropped(); }
 
   private:
     template <void (FlightStack::*Run)(Timestamp)>
@@ -104,23 +163,78 @@ class FlightStack {
         FlightStack& owner_;
     };
 
-    // The one task table.
-    void make_table(const TaskRates& r) {
-        table_ = {{
-            {"link", &link_task_, r.link_hz, r.link_budget_us, 0},
-            {"setpoint", &setpoint_task_, r.setpoint_hz, r.setpoint_budget_us, 1},
-            {"plan", &plan_task_, r.plan_hz, r.plan_budget_us, 2},
-            {"sense", &sense_task_, r.sense_hz, r.sense_budget_us, 3},
-            {"health", &health_task_, r.health_hz, r.health_budget_us, 4},
-        }};
+    struct LaneInput {
+        Timestamp tick;
+        bool has_state = false;
+        hal::VehicleState state;
+        hal::LinkHealth health;
+    };
+    struct Request {
+        hal::AutopilotCommand command;
+        double value;
+    };
+
+    // --- control lane ----------------------------------------------------------------------
+    void run_link(Timestamp now) {
+        LaneInput input;
+        input.tick = now;
+        input.has_state = link_.poll_state(input.state);
+        input.health = link_.health();
+        if (input.has_state) generator_.on_vehicle_state(input.state);
+        (void)lane_inputs_.push(input);  // a full queue counts the drop
+    }
+    void run_setpoint(Timestamp now) {
+        (void)snapshots_.take();
+        hal::Setpoint setpoint;
+        if (generator_.make(now, snapshots_.front(), setpoint) &&
+            link_.send_setpoint(setpoint) != Status::kOk) {
+            ++setpoint_failures_;
+        }
+    }
+    void run_health(Timestamp) {
+        Request request;
+        while (requests_.pop(request)) {
+            if (link_.command(request.command, request.value) != Status::kOk) ++command_failures_;
+        }
     }
 
-    void run_link(Timestamp now) {
-        hal::VehicleState state;
-        if (link_.poll_state(state)) tracker_.on_vehicle_state(state);
-        tracker_.on_link_health(link_.health(), now);
+    // --- planning lane ---------------------------------------------------------------------
+    // What the control lane read up to this task's release, in order; then queued commands.
+    void take_inputs(Timestamp now) {
+        for (const LaneInput* in = lane_inputs_.peek(); in != nullptr && in->tick <= now;
+             in = lane_inputs_.peek()) {
+            if (in->has_state) tracker_.on_vehicle_state(in->state);
+            tracker_.on_link_health(in->health, in->tick);
+            LaneInput done;
+            (void)lane_inputs_.pop(done);
+        }
+        StackCommand command;
+        while (commands_.pop(command)) {
+            switch (command) {
+                case StackCommand::kTakeoff:
+                    tracker_.command_takeoff();
+                    break;
+                case StackCommand::kStartTracking:
+                    tracker_.command_start_tracking();
+                    break;
+                case StackCommand::kStopTracking:
+                    tracker_.command_stop_tracking();
+                    break;
+                case StackCommand::kLand:
+                    tracker_.command_land();
+                    break;
+            }
+        }
     }
-    void run_sense(Timestamp) {
+    // The snapshot for the setpoint stream and the requests for the health task.
+    void publish() {
+        tracker_.publish(snapshots_.back());
+        snapshots_.publish();
+        Request request;
+        while (tracker_.pop_request(request.command, request.value)) (void)requests_.push(request);
+    }
+    void run_sense(Timestamp now) {
+        take_inputs(now);
         if (depth_ != nullptr) {
             map::DepthFrame frame;
             if (depth_->poll(frame)) tracker_.on_depth_frame(frame);
@@ -131,8 +245,10 @@ class FlightStack {
             const Result<Eigen::Isometry3d> extrinsic = cameras_.extrinsic(d.camera_id);
             if (extrinsic.ok()) tracker_.on_detection(d, extrinsic.value());
         }
+        publish();
     }
     void run_plan(Timestamp now) {
+        take_inputs(now);
         const TrackerState before = tracker_.state();
         const CycleStatus& status = tracker_.plan_cycle(now);
         if (observer_ != nullptr) observer_->on_cycle(status);
@@ -141,19 +257,7 @@ class FlightStack {
             describe_transition(before, status.state, status.reason, line, sizeof line);
             log_->write(hal::LogLevel::kInfo, line);
         }
-    }
-    void run_setpoint(Timestamp now) {
-        hal::Setpoint setpoint;
-        if (tracker_.make_setpoint(now, setpoint) && link_.send_setpoint(setpoint) != Status::kOk) {
-            ++setpoint_failures_;
-        }
-    }
-    void run_health(Timestamp) {
-        hal::AutopilotCommand command;
-        double value = 0.0;
-        while (tracker_.pop_request(command, value)) {
-            if (link_.command(command, value) != Status::kOk) ++command_failures_;
-        }
+        publish();
     }
 
     const hal::Clock& clock_;
@@ -170,6 +274,11 @@ class FlightStack {
     Bound<&FlightStack::run_setpoint> setpoint_task_;
     Bound<&FlightStack::run_health> health_task_;
     std::array<sched::TaskSpec, kFlightTasks> table_{};
+    SetpointGenerator<Caps::kTrajectoryPieces> generator_;
+    SpscQueue<LaneInput, kLaneInputs> lane_inputs_;
+    LatestValue<typename TrackerType::Snapshot> snapshots_;
+    SpscQueue<Request, 16> requests_;
+    SpscQueue<StackCommand, 8> commands_;
     StaticVector<hal::TargetDetection, kDetectionsPerPoll> detections_;
     std::uint64_t setpoint_failures_ = 0;
     std::uint64_t command_failures_ = 0;

@@ -1,8 +1,9 @@
 // The tracking manager: decides every planning cycle what the vehicle flies, and never flies
 // anything that was not validated. Inputs (vehicle state, detections, depth frames, commands)
 // arrive through the on_* calls; plan_cycle() runs the state machine and the planning pipeline
-// at the plan rate; make_setpoint() samples the committed trajectory at the setpoint rate;
-// pop_request() hands out the autopilot commands the tracker wants sent (arm, offboard, land).
+// at the plan rate; publish() fills the snapshot the control lane's setpoint stream samples
+// (setpoint_stream.hpp); pop_request() hands out the autopilot commands the tracker wants sent
+// (arm, offboard, land). Everything here runs in the planning lane.
 //
 // States and their transitions are in tracker_cycle_impl.hpp; the memory of every stage lives
 // in this object (sized by Caps), nothing is allocated after construction.
@@ -25,10 +26,10 @@
 #include "tracker/plan_checks.hpp"
 #include "tracker/planning_pipeline.hpp"
 #include "tracker/pose_history.hpp"
+#include "tracker/setpoint_stream.hpp"
 #include "tracker/target_goals.hpp"
 #include "tracker/tracker_config.hpp"
 #include "tracker/tracker_types.hpp"
-#include "tracker/yaw_planner.hpp"
 #include "traj/boundary_quintic.hpp"
 
 namespace kestrel::tracker {
@@ -46,7 +47,6 @@ struct TrackerCounters {
     std::uint64_t estimator_resets = 0;
     std::uint64_t plans_failed_injected = 0;  // of plans_failed: forced by fault injection
     std::uint64_t transitions = 0;
-    std::uint64_t setpoints = 0;
 };
 
 template <typename Caps>
@@ -56,7 +56,9 @@ class Tracker {
     using Trajectory = traj::PiecewiseTrajectory<Caps::kTrajectoryPieces>;
     using Committed = CommittedTrajectory<Caps::kTrajectoryPieces>;
 
-    Tracker() : predictor_(method_), yaw_(2.0, 6.0) {}
+    using Snapshot = SetpointSnapshot<Caps::kTrajectoryPieces>;
+
+    Tracker() : predictor_(method_) {}
     Tracker(const Tracker&) = delete;
     Tracker& operator=(const Tracker&) = delete;
 
@@ -68,7 +70,6 @@ class Tracker {
         config_ = config;
         if (predictor_.configure(config_.predictor) != Status::kOk) return Status::kInvalidArgument;
         if (pipeline_.configure(config_) != Status::kOk) return Status::kInvalidArgument;
-        yaw_ = YawPlanner(config_.yaw_rate_max, config_.yaw_accel_max);
         configured_ = true;
         return Status::kOk;
     }
@@ -122,8 +123,19 @@ class Tracker {
 
     // --- cycles -------------------------------------------------------------------------------
     const CycleStatus& plan_cycle(Timestamp now);
-    // False when Kestrel must not command (idle, landing, a pilot in control).
-    bool make_setpoint(Timestamp now, hal::Setpoint& out);
+    // What the setpoint stream needs, as of now (after each planning-lane task).
+    void publish(Snapshot& out) const {
+        out.published = true;
+        out.commanding = commanding();
+        out.hover_point = hover_point_;
+        out.committed = committed_;
+        out.yaw.state = state_;
+        out.yaw.prediction = current_prediction();
+        out.yaw.have_detection = have_detection_;
+        out.yaw.last_detection = last_detection_;
+        out.yaw.last_seen = last_seen_;
+        out.estimator_resets = counters_.estimator_resets;
+    }
     bool pop_request(hal::AutopilotCommand& command, double& value) {
         if (requests_.empty()) return false;
         command = requests_.front().command;
@@ -182,7 +194,6 @@ class Tracker {
     void request(hal::AutopilotCommand command, Timestamp now, double value = 0.0);
     traj::KinematicState plan_start(Timestamp start) const;
     bool target_ready(Timestamp now) const;
-    double wanted_yaw(Timestamp now, const traj::KinematicState& s) const;
     bool commanding() const;
     bool airborne_state() const;
 
@@ -202,7 +213,6 @@ class Tracker {
     PlanningPipeline<Caps> pipeline_;
     Committed committed_;
     Trajectory candidate_;
-    YawPlanner yaw_;
 
     TrackerState state_ = TrackerState::kIdle;
     Timestamp state_entered_;
@@ -229,8 +239,6 @@ class Tracker {
     Timestamp last_detection_;
     bool have_detection_ = false;
     Eigen::Vector3d last_seen_ = Eigen::Vector3d::Zero();
-    Timestamp last_setpoint_;
-    bool have_setpoint_time_ = false;
 
     predict::TargetPrediction external_prediction_;
     bool use_external_prediction_ = false;

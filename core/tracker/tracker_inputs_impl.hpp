@@ -1,4 +1,4 @@
-// Tracker inputs and the setpoint stream (included by tracker.hpp).
+// Tracker inputs (included by tracker.hpp).
 #pragma once
 
 namespace kestrel::tracker {
@@ -20,8 +20,6 @@ void Tracker<Caps>::on_vehicle_state(const hal::VehicleState& state) {
     if (poses_.add(pose, &was_reset) != Status::kOk) return;  // counted by the history
     if (!have_vehicle_) {
         hover_point_ = state.position;
-        const Eigen::Vector3d forward = pose.orientation * Eigen::Vector3d::UnitX();
-        yaw_.reset(heading_of(forward.x(), forward.y(), 0.0, 1.0e-6));
         map_.init(config_.map, state.position);
         // The climb is flown without a plan, so the column above the take-off spot is as free
         // as the bubble at its foot. Needed when near unknown space is inflated: the unseen
@@ -115,72 +113,6 @@ map::IntegrationReport Tracker<Caps>::on_depth_frame(map::DepthFrame& frame) {
     map_.recenter(frame.body.position);
     ++counters_.depth_frames;
     return map_.integrate(frame);
-}
-
-// Along the trajectory while moving (the depth camera sees where the vehicle goes), but never
-// with the target farther off the heading than the camera array covers; when slow, towards
-// where the target is (or, when lost, where the prediction put it); with the target lost in HOLD,
-// or re-locating with nowhere left to look, turning on the spot so the camera array sweeps all
-// around. Or always towards the target (kFaceTarget).
-template <typename Caps>
-double Tracker<Caps>::wanted_yaw(Timestamp now, const traj::KinematicState& s) const {
-    const double current = yaw_.yaw();
-    const predict::TargetPrediction& prediction = current_prediction();
-    const bool ready = target_ready(now);
-    Eigen::Vector3d target = last_seen_;
-    if (prediction.has_value()) {
-        // Lost: where the prediction last put the target, which is where re-location goes.
-        const Timestamp t = ready ? now : prediction.clamp_time(now);
-        target = prediction.position(t);
-    }
-    const Eigen::Vector3d to_target = target - s.p;
-    const bool target_known = have_detection_;
-    if (config_.yaw_mode == YawMode::kFaceTarget)
-        return target_known ? heading_of(to_target.x(), to_target.y(), current, 0.3) : current;
-    const bool slow = s.v.head<2>().norm() < config_.yaw_along_speed;
-    // Sweep when there is nowhere better to look: holding, or re-locating that has arrived (or
-    // whose goal is where the vehicle already is, as when the target walked under it).
-    const bool arrived = now >= committed_.end_time() || to_target.head<2>().norm() < 1.0;
-    if (!ready &&
-        (state_ == TrackerState::kHold || (state_ == TrackerState::kRelocating && slow && arrived)))
-        return wrap_angle(current + 1.0);
-    if (!target_known) return slow ? current : heading_of(s.v.x(), s.v.y(), current, 0.3);
-    const double towards_target = heading_of(to_target.x(), to_target.y(), current, 0.3);
-    if (slow) return towards_target;
-    // Along the trajectory, turned just enough that the target stays inside the camera
-    // array's horizontal coverage (the depth camera then still looks roughly ahead).
-    // The turn is capped so the direction of travel stays inside the depth camera's view: the
-    // map must see where the vehicle goes (the target may then leave the array's coverage).
-    const double along = heading_of(s.v.x(), s.v.y(), current, 0.3);
-    const double off = wrap_angle(towards_target - along);
-    const double excess = std::abs(off) - config_.yaw_target_keep_rad;
-    if (excess <= 0.0) return along;
-    const double turn = std::min(excess, config_.yaw_max_off_path_rad);
-    return wrap_angle(along + (off > 0.0 ? turn : -turn));
-}
-
-template <typename Caps>
-bool Tracker<Caps>::make_setpoint(Timestamp now, hal::Setpoint& out) {
-    if (!commanding() || !have_vehicle_) return false;
-    traj::KinematicState s;
-    if (!committed_.empty()) {
-        committed_.advance(now);
-        s = committed_.state_at(now);  // before the first start: its start state
-    } else {
-        s.p = hover_point_;
-    }
-    const double dt =
-        have_setpoint_time_ ? std::max((now - last_setpoint_).seconds(), 1.0e-3) : 0.02;
-    last_setpoint_ = now;
-    have_setpoint_time_ = true;
-    out.yaw = yaw_.step(wanted_yaw(now, s), dt);
-    out.stamp = now;
-    out.position = s.p;
-    out.velocity = s.v;
-    out.acceleration = s.a;
-    out.yaw_rate = yaw_.rate();
-    ++counters_.setpoints;
-    return true;
 }
 
 }  // namespace kestrel::tracker

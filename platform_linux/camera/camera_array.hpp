@@ -13,11 +13,11 @@
 #include <string>
 #include <thread>
 
+#include "base/spsc_queue.hpp"
 #include "hal/target_cameras.hpp"
 #include "map/map_frames.hpp"
 #include "platform_linux/camera/apriltag_detector.hpp"
 #include "platform_linux/camera/frame_source.hpp"
-#include "platform_linux/camera/spsc_queue.hpp"
 
 namespace kestrel::camera {
 

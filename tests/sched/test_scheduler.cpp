@@ -157,5 +157,74 @@ TEST(Scheduler, TickingAllocatesNothing) {
     EXPECT_EQ(a.runs, 10000);
 }
 
+// Lanes: a long planning task fits its own lane's budget (the plan period) and never takes
+// the control lane's tick; each lane can be ticked on its own, by its own thread.
+TEST(SchedulerLanes, EachLaneAdmitsAgainstItsOwnBudget) {
+    hal::ManualClock clock;
+    RecordingTask link(clock, 'l'), plan(clock, 'p'), sense(clock, 's');
+    const TaskSpec table[] = {{"link", &link, 200, 4000, 0, kControlLane},
+                              {"plan", &plan, 20, 30000, 1, kPlanningLane},
+                              {"sense", &sense, 30, 20000, 2, kPlanningLane}};
+    Scheduler<3> s(clock);
+    // Without a planning-lane budget the plan could never run.
+    EXPECT_EQ(s.configure(table, 3, kTickHz), Status::kInvalidArgument);
+    ASSERT_EQ(s.configure(table, 3, kTickHz, {0, 50000}), Status::kOk);
+    EXPECT_EQ(s.lane_budget_us(kControlLane), 5000u);
+    EXPECT_EQ(s.lane_budget_us(kPlanningLane), 50000u);
+    run_ticks(s, clock, 200, Timestamp());  // 1 s
+    EXPECT_EQ(link.runs, 200);
+    EXPECT_EQ(plan.runs, 20);
+    EXPECT_NEAR(sense.runs, 30, 1);
+    for (std::size_t i = 0; i < s.task_count(); ++i) EXPECT_EQ(s.stats(i).slips, 0u);
+    // A planning task over its lane's budget is refused too.
+    const TaskSpec too_long[] = {{"plan", &plan, 20, 60000, 1, kPlanningLane}};
+    EXPECT_EQ(s.configure(too_long, 1, kTickHz, {0, 50000}), Status::kInvalidArgument);
+    const TaskSpec no_lane[] = {{"x", &plan, 20, 10, 1, 2}};
+    EXPECT_EQ(s.configure(no_lane, 1, kTickHz), Status::kInvalidArgument);
+}
+
+TEST(SchedulerLanes, TickingOneLaneRunsOnlyItsTasksOnTheirOwnGrid) {
+    hal::ManualClock clock;
+    StaticVector<char, 4096> log;
+    RecordingTask control(clock, 'c', &log), planning(clock, 'p', &log);
+    const TaskSpec table[] = {{"control", &control, 200, 100, 0, kControlLane},
+                              {"planning", &planning, 100, 100, 1, kPlanningLane}};
+    Scheduler<2> s(clock);
+    ASSERT_EQ(s.configure(table, 2, kTickHz), Status::kOk);
+    for (int i = 0; i < 4; ++i) {
+        clock.set(Timestamp() + s.tick_period() * i);
+        s.tick_lane(kControlLane);
+    }
+    EXPECT_EQ(std::string(log.begin(), log.end()), "cccc");
+    // The planning lane starts its grid at its own first tick, not the control lane's.
+    clock.set(Timestamp() + s.tick_period() * 4);
+    s.tick_lane(kPlanningLane);
+    clock.set(Timestamp() + s.tick_period() * 5);
+    s.tick_lane(kPlanningLane);
+    clock.set(Timestamp() + s.tick_period() * 6);
+    s.tick_lane(kPlanningLane);
+    EXPECT_EQ(std::string(log.begin(), log.end()), "ccccpp");
+    EXPECT_EQ(s.stats(1).skipped_periods, 0u);
+    EXPECT_EQ(s.tick_stats(kControlLane).ticks, 4u);
+    EXPECT_EQ(s.tick_stats(kPlanningLane).ticks, 3u);
+}
+
+// The planning lane's tick is late only past its budget, not past the 5 ms tick.
+TEST(SchedulerLanes, APlanningTickIsAnOverrunOnlyPastItsLaneBudget) {
+    hal::ManualClock clock;
+    RecordingTask plan(clock, 'p', nullptr, Duration::from_ms(20));
+    const TaskSpec table[] = {{"plan", &plan, 20, 30000, 0, kPlanningLane}};
+    Scheduler<1> s(clock);
+    ASSERT_EQ(s.configure(table, 1, kTickHz, {0, 50000}), Status::kOk);
+    for (int i = 0; i < 20; ++i) {
+        clock.set(Timestamp() + s.tick_period() * (10 * i));
+        s.tick_lane(kPlanningLane);
+    }
+    EXPECT_EQ(plan.runs, 20);
+    EXPECT_EQ(s.tick_stats(kPlanningLane).tick_overruns, 0u);
+    EXPECT_EQ(s.tick_stats(kPlanningLane).max_tick_us, 20000);
+    EXPECT_EQ(s.stats(0).overruns, 0u);
+}
+
 }  // namespace
 }  // namespace kestrel::sched

@@ -84,13 +84,17 @@ class Harness {
             clock_.advance(Duration::from_ms(5));
             fly_autopilot();
             if (detections_on) see_target();
-            stack_->tick();
+            if (planning_stalled)
+                stack_->tick_lane(sched::kControlLane);  // a planning lane stuck in a long task
+            else
+                stack_->tick();
             if (++observe_phase_ % 20 == 1) observe_around_vehicle();  // 10 Hz
             if (each_tick) each_tick();
         }
     }
 
     bool detections_on = true;
+    bool planning_stalled = false;  // tick only the control lane
     std::function<Eigen::Vector3d(double)> target;
     // Set on the fake autopilot's side; applied on the next state.
     Eigen::Vector3d reset_offset = Eigen::Vector3d::Zero();

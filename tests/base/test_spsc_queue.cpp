@@ -1,11 +1,11 @@
-#include "platform_linux/camera/spsc_queue.hpp"
-
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <thread>
 
-namespace kestrel::camera {
+#include "base/spsc_queue.hpp"
+
+namespace kestrel {
 namespace {
 
 TEST(SpscQueue, KeepsOrderAndCountsDropsWhenFull) {
@@ -82,4 +82,4 @@ TEST(SpscQueue, TwoThreadsWithDropsLoseOnlyWhatWasCountedThreaded) {
 }
 
 }  // namespace
-}  // namespace kestrel::camera
+}  // namespace kestrel

@@ -1,7 +1,8 @@
-// A fixed-size single-producer single-consumer lock-free queue: one camera thread pushes, the
-// core loop pops. Storage is inside the object, push and pop never allocate or block. A push
-// into a full queue is refused and counted (the consumer sees the oldest data, the newest is
-// lost: the producer must not touch slots the consumer may be reading).
+// A fixed-size single-producer single-consumer lock-free queue: one thread pushes (a camera
+// thread, the control lane), another pops (the core loop, the planning lane). Storage is inside the
+// object, push and pop never allocate or block. A push into a full queue is refused and counted
+// (the consumer sees the oldest data, the newest is lost: the producer must not touch slots the
+// consumer may be reading).
 #pragma once
 
 #include <array>
@@ -9,7 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace kestrel::camera {
+namespace kestrel {
 
 template <typename T, std::size_t N>
 class SpscQueue {
@@ -37,6 +38,13 @@ class SpscQueue {
         return true;
     }
 
+    // Consumer thread only: the oldest value without removing it, or null when empty.
+    const T* peek() const {
+        const std::uint64_t head = head_.load(std::memory_order_relaxed);
+        if (head == tail_.load(std::memory_order_acquire)) return nullptr;
+        return &slots_[head & (N - 1)];
+    }
+
     // Approximate when called while the other side runs.
     std::size_t size() const {
         return static_cast<std::size_t>(tail_.load(std::memory_order_acquire) -
@@ -53,4 +61,4 @@ class SpscQueue {
     std::array<T, N> slots_{};
 };
 
-}  // namespace kestrel::camera
+}  // namespace kestrel
