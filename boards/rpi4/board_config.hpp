@@ -26,17 +26,19 @@ inline constexpr std::size_t kLbfgsHistory = 8;         // L-BFGS correction pai
 
 // Task rates in Hz (the scheduler's table).
 inline constexpr std::uint32_t kLinkHz = 200;
-inline constexpr std::uint32_t kSenseHz = 30;
-inline constexpr std::uint32_t kPlanHz = 15;
+inline constexpr std::uint32_t kSenseHz = 15;
+inline constexpr std::uint32_t kPlanHz = 10;
 inline constexpr std::uint32_t kSetpointHz = 50;
 inline constexpr std::uint32_t kHealthHz = 10;
 
-// Declared worst-case time of each task per run, in microseconds: the scheduler admits a task
-// only while its budget fits in the tick (1 / kLinkHz); measured times are compared against
-// these for overrun counts, and scripts/wcet.sh checks the worst cases against them.
+// Declared worst-case time of each task per run, in microseconds. The control lane's tasks
+// (link, setpoint, health) share the tick (1 / kLinkHz); the planning lane's (sense, plan) share
+// the plan period, their deadline: sense + plan must fit in it (the scheduler refuses the table
+// otherwise). Measured times are compared against these for overrun counts, and
+// scripts/wcet.sh checks the worst cases against them.
 inline constexpr std::uint32_t kLinkBudgetUs = 300;
-inline constexpr std::uint32_t kSenseBudgetUs = 4000;
-inline constexpr std::uint32_t kPlanBudgetUs = 4500;
+inline constexpr std::uint32_t kSenseBudgetUs = 26000;
+inline constexpr std::uint32_t kPlanBudgetUs = 74000;
 inline constexpr std::uint32_t kSetpointBudgetUs = 100;
 inline constexpr std::uint32_t kHealthBudgetUs = 200;
 

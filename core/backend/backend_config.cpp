@@ -19,6 +19,7 @@ BackendConfig BackendConfig::from_params(const Params& params) {
     c.initial_speed_fraction = params.backend_initial_speed_fraction;
     c.max_iterations = params.backend_max_iterations;
     c.max_evaluations = params.backend_max_evaluations;
+    c.max_call_evaluations = params.backend_max_call_evaluations;
     c.line_search_trials = params.backend_line_search_trials;
     c.max_step = params.backend_max_step;
     c.gradient_tolerance = params.backend_gradient_tolerance;
@@ -38,19 +39,19 @@ BackendConfig BackendConfig::from_params(const Params& params) {
 Status BackendConfig::validate() const {
     const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
     const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-    const bool ok = positive(max_speed) && positive(max_accel) && non_negative(time_weight) &&
-                    positive(barrier_weight) && non_negative(speed_penalty_weight) &&
-                    non_negative(accel_penalty_weight) && positive(penalty_limit_scale) &&
-                    penalty_limit_scale <= 1.0 && non_negative(corridor_penalty_weight) &&
-                    non_negative(corridor_margin_m) && samples_per_piece >= 1 &&
-                    positive(initial_speed_fraction) && initial_speed_fraction <= 1.0 &&
-                    max_iterations >= 1 && max_evaluations >= 1 && line_search_trials >= 1 &&
-                    positive(max_step) && non_negative(gradient_tolerance) &&
-                    non_negative(decrease_tolerance) && split_rounds >= 0 &&
-                    recovery_attempts >= 0 && positive(recovery_penalty_gain) &&
-                    positive(sample_step_s) && sample_step_s <= 0.01 && max_samples >= 2 &&
-                    non_negative(speed_tolerance) && non_negative(accel_tolerance) &&
-                    non_negative(corridor_tolerance_m) && non_negative(boundary_tolerance);
+    const bool ok =
+        positive(max_speed) && positive(max_accel) && non_negative(time_weight) &&
+        positive(barrier_weight) && non_negative(speed_penalty_weight) &&
+        non_negative(accel_penalty_weight) && positive(penalty_limit_scale) &&
+        penalty_limit_scale <= 1.0 && non_negative(corridor_penalty_weight) &&
+        non_negative(corridor_margin_m) && samples_per_piece >= 1 &&
+        positive(initial_speed_fraction) && initial_speed_fraction <= 1.0 && max_iterations >= 1 &&
+        max_evaluations >= 1 && max_call_evaluations >= 64 && line_search_trials >= 1 &&
+        positive(max_step) && non_negative(gradient_tolerance) &&
+        non_negative(decrease_tolerance) && split_rounds >= 0 && recovery_attempts >= 0 &&
+        positive(recovery_penalty_gain) && positive(sample_step_s) && sample_step_s <= 0.01 &&
+        max_samples >= 2 && non_negative(speed_tolerance) && non_negative(accel_tolerance) &&
+        non_negative(corridor_tolerance_m) && non_negative(boundary_tolerance);
     return ok ? Status::kOk : Status::kInvalidArgument;
 }
 

@@ -21,6 +21,7 @@ struct BackendConfig {
     double initial_speed_fraction = 0.5;
     int max_iterations = 40;
     int max_evaluations = 200;
+    int max_call_evaluations = 1600;  // all rounds and attempts of one call
     int line_search_trials = 12;
     double max_step = 1.0;
     double gradient_tolerance = 1.0e-5;

@@ -13,6 +13,8 @@
 //      cubes the start (end) has already passed into the next (previous) one of (a piece held
 //      in such a cube only forces needless braking) and with the speed and acceleration
 //      penalties multiplied by recovery_penalty_gain per attempt.
+//   All of it within max_call_evaluations cost evaluations (plus the initial guesses' few):
+//   when they are spent, the current answer is validated and no further round or attempt runs.
 //   Only a validated trajectory is written to `out`.
 //
 // The end state is the caller's: for tracking, the front-end path's end position and velocity
@@ -21,6 +23,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -100,6 +103,10 @@ class TrajectoryOptimizer {
                 !is_recoverable(report.failure)) {
                 break;
             }
+            if (result.evaluations + kInitialGuessMaxEvaluations >= config.max_call_evaluations) {
+                result.budget_exhausted = true;  // the call's budget is spent: no recovery
+                break;
+            }
             ++result.recovery_attempts;
         }
 
@@ -123,6 +130,14 @@ class TrajectoryOptimizer {
         result.status = BackendStatus::kValidated;
         return result;
     }
+
+    // Duration-scale steps of scale_initial_durations(), and so the cost evaluations of
+    // choose_initial_guess() at most: two guesses, each scanned from scale 1 up, or one step up
+    // and then down.
+    static constexpr int kMaxScaleUp = 10;
+    static constexpr int kMaxScaleDown = 4;
+    static constexpr int kInitialGuessMaxEvaluations =
+        2 * (1 + (kMaxScaleUp > 1 + kMaxScaleDown ? kMaxScaleUp : 1 + kMaxScaleDown));
 
   private:
     static bool is_limit_failure(ValidationFailure failure) {
@@ -160,7 +175,7 @@ class TrajectoryOptimizer {
                                  CostBuffers{eval_waypoints_.data(), eval_durations_.data(),
                                              grad_waypoints_.data(), grad_durations_.data()},
                                  weights);
-        const optim::LbfgsConfig lbfgs_config = config.lbfgs();
+        optim::LbfgsConfig lbfgs_config = config.lbfgs();
         auto objective = [&cost](const Vector& x, Vector& gradient) {
             gradient.resize(x.size());
             return cost.evaluate(x.data(), gradient.data());
@@ -168,6 +183,14 @@ class TrajectoryOptimizer {
 
         choose_initial_guess(config, cubes, start, end, cost, layout, result.evaluations);
         for (int round = 0;; ++round) {
+            // The call's evaluation budget bounds all rounds and attempts together; the first
+            // round always runs (at least one evaluation), so there is a candidate to validate.
+            const int remaining = config.max_call_evaluations - result.evaluations;
+            if (round > 0 && remaining < 1) {
+                result.budget_exhausted = true;
+                break;
+            }
+            lbfgs_config.max_evaluations = std::max(1, std::min(config.max_evaluations, remaining));
             cost.set_problem(start, end, boxes_.data(), layout.pieces);
             x_.resize(static_cast<Eigen::Index>(cost.dimension()));
             cost.pack(waypoints_.data(), durations_.data(), x_.data());
@@ -224,11 +247,10 @@ class TrajectoryOptimizer {
     }
 
     // Multiplies the durations by the power of sqrt(2) of least cost, walking from 1 up (at
-    // most kMaxUp steps) or else down (kMaxDown) while the cost falls; returns that cost.
+    // most kMaxScaleUp steps) or else down (kMaxScaleDown) while the cost falls; returns that
+    // cost.
     double scale_initial_durations(SpatialTemporalCost& cost, PieceLayout& layout,
                                    int& evaluations) {
-        constexpr int kMaxUp = 10;
-        constexpr int kMaxDown = 4;
         const std::size_t m = layout.pieces;
         for (std::size_t i = 0; i < m; ++i) base_durations_[i] = layout.durations[i];
         x_.resize(static_cast<Eigen::Index>(cost.dimension()));
@@ -244,7 +266,7 @@ class TrajectoryOptimizer {
         int best_k = 0;
         double best_cost = cost_at(0);
         for (int direction : {1, -1}) {
-            const int steps = direction > 0 ? kMaxUp : kMaxDown;
+            const int steps = direction > 0 ? kMaxScaleUp : kMaxScaleDown;
             for (int k = direction; std::abs(k) <= steps; k += direction) {
                 const double value = cost_at(k);
                 if (!(value < best_cost)) break;

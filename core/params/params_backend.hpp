@@ -21,6 +21,8 @@
       "initial durations: waypoint distance / (this * v_max)")                                     \
     X(int, backend_max_iterations, 40, 1, 100000, "L-BFGS iteration budget per round")             \
     X(int, backend_max_evaluations, 200, 1, 1000000, "L-BFGS cost-evaluation budget per round")    \
+    X(int, backend_max_call_evaluations, 1600, 64, 1000000,                                        \
+      "cost-evaluation budget of one back-end call, all rounds and attempts together")             \
     X(int, backend_line_search_trials, 12, 1, 100, "trial budget of one line search")              \
     X(double, backend_max_step, 1.0, 1.0e-3, 100.0,                                                \
       "largest change of any variable in one line-search trial (m, or time variable)")             \

@@ -112,13 +112,18 @@ TEST(WcetFixtures, GridSearchInAClosedRoomSpendsItsPoolOrBudget) {
     EXPECT_GT(r.counter("path_points").value, 1) << "a partial path towards the goal";
 }
 
-TEST(WcetFixtures, BackendFillsThePiecesAndRunsOutOfIterations) {
+TEST(WcetFixtures, BackendFillsThePiecesAndSpendsItsEvaluationBudget) {
     const FixtureReport r = run_fixture("backend");
     expect_within_budgets(r);
     const WorkCounter pieces = r.counter("pieces");
     EXPECT_EQ(pieces.value, pieces.budget) << "splitting fills the piece capacity";
     EXPECT_EQ(r.counter("budget_exhausted").value, 1) << "some L-BFGS run hit its budget";
-    EXPECT_GE(r.counter("split_rounds").value, 3);
+    const WorkCounter evaluations = r.counter("lbfgs_evaluations");
+    const WorkCounter rounds = r.counter("split_rounds");
+    EXPECT_TRUE(evaluations.value == evaluations.budget || rounds.value == rounds.budget)
+        << "the call's evaluation budget or every splitting round is spent: " << evaluations.value
+        << " / " << evaluations.budget << " evaluations, " << rounds.value << " / " << rounds.budget
+        << " rounds";
     EXPECT_NE(r.status, "validated") << "the fixture is built so validation keeps failing";
 }
 
@@ -144,21 +149,22 @@ TEST(WcetFixtures, RepeatRunsGiveIdenticalCounters) {
 }
 
 // kestrel_wcet --params: the fixtures then read the given file, so the worst case under other
-// budgets can be measured; here the back-end's evaluation budget and its recovery attempt.
+// budgets can be measured; here the back-end's evaluation budget of one call.
 TEST(WcetFixtures, AParamsFileSetsTheBudgetsTheFixturesRunUnder) {
     const std::string path = ::testing::TempDir() + "wcet_small_budgets.params";
     {
         std::ifstream in(platform::board_params_path());
         std::ofstream out(path);
-        out << in.rdbuf() << "\nbackend_max_evaluations 100\nbackend_recovery_attempts 0\n";
+        out << in.rdbuf() << "\nbackend_max_call_evaluations 100\n";
     }
     const WorkCounter board_budget = run_fixture("backend").counter("lbfgs_evaluations");
     use_params_file(path);
     const FixtureReport small = run_fixture("backend");
     use_params_file("");
     expect_within_budgets(small);
-    // One attempt instead of two, 100 evaluations per L-BFGS run instead of 200.
-    EXPECT_EQ(small.counter("lbfgs_evaluations").budget, board_budget.budget / 4);
+    EXPECT_EQ(small.counter("lbfgs_evaluations").budget, 100);
+    EXPECT_EQ(small.counter("lbfgs_evaluations").value, 100) << "the fixture spends it all";
+    EXPECT_NE(board_budget.budget, 100);
     EXPECT_EQ(run_fixture("backend").counter("lbfgs_evaluations").budget, board_budget.budget);
 }
 
