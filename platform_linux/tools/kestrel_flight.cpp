@@ -18,6 +18,7 @@
 #include "platform_linux/common/footprint.hpp"
 #include "platform_linux/common/params_file.hpp"
 #include "platform_linux/hil/hil_flight_io.hpp"
+#include "platform_linux/link/lane_thread.hpp"
 #include "platform_linux/link/posix_clock.hpp"
 #include "platform_linux/link/realtime.hpp"
 #include "platform_linux/link/termios_uart.hpp"
@@ -47,6 +48,7 @@ struct Args {
     double link_timeout_s = 10.0;  // on the flight clock (simulated time under HIL)
     std::string log_path;          // flight log (docs/flight_log.md); empty: none
     double log_budget_mb = 512.0;
+    bool inline_planning = false;  // both scheduler lanes in the main thread
 };
 
 void usage() {
@@ -54,7 +56,7 @@ void usage() {
                  "         [--hil-socket PATH] [--sensors FILE | --no-sensors] [--no-rt]\n"
                  "         [--start] [--duration S]\n"
                  "         [--land-on-exit] [--link-timeout S]\n"
-                 "         [--log FILE [--log-budget-mb N]]\n";
+                 "         [--log FILE [--log-budget-mb N]] [--inline-planning]\n";
 }
 
 bool number(const char* text, double& out) {
@@ -82,6 +84,8 @@ int parse(int argc, char** argv, Args& a) {
             a.no_sensors = true;
         else if (arg == "--no-rt")
             a.no_rt = true;
+        else if (arg == "--inline-planning")
+            a.inline_planning = true;
         else if (arg == "--start")
             a.start = true;
         else if (arg == "--land-on-exit")
@@ -153,7 +157,7 @@ bool start_sensors(const std::string& path, Sensors& out, std::string& error) {
 
 void print_summary(const Args& a, const link::LinkConfig& lc, const Stack& stack,
                    const std::string& params, const platform::RealtimeReport& rt,
-                   const char* cameras, const char* depth) {
+                   const char* cameras, const char* depth, const char* planning) {
     std::cout << "kestrel_flight on board " << board::kName << " (" << board::kArch << ")\n";
     platform::print_board_footprint(std::cout);
     std::cout << "flight stack object: " << sizeof(Stack) / 1024 << " KiB, allocated once\n"
@@ -164,20 +168,30 @@ void print_summary(const Args& a, const link::LinkConfig& lc, const Stack& stack
               << "clock: " << (a.hil_socket.empty() ? "POSIX monotonic" : "HIL lockstep (socket)")
               << "\ntarget cameras: " << cameras << "\ndepth camera: " << depth << "\n"
               << "real time: " << rt.summary() << "\n"
+              << "planning lane: " << planning << "\n"
               << "task table (tick " << stack.scheduler().tick_period().us() << " us):\n";
     const auto& s = stack.scheduler();
     for (std::size_t i = 0; i < s.task_count(); ++i) {
-        std::printf("  %-9s %4u Hz  budget %5u us  priority %u\n", s.spec(i).name,
-                    s.spec(i).rate_hz, s.spec(i).budget_us, s.spec(i).priority);
+        std::printf("  %-9s %4u Hz  budget %5u us  priority %u  %s lane\n", s.spec(i).name,
+                    s.spec(i).rate_hz, s.spec(i).budget_us, s.spec(i).priority,
+                    s.spec(i).lane == sched::kPlanningLane ? "planning" : "control");
     }
     std::fflush(stdout);
 }
 
 // Run-time accounting: what each task cost and whether the table kept its rates.
-void print_tasks(const sched::SchedulerBase& s) {
-    std::printf("scheduler: %llu ticks, %llu tick overruns\n",
+void print_tasks(const sched::SchedulerBase& s, bool threaded) {
+    std::printf("scheduler: %llu ticks, %llu tick overruns%s\n",
                 static_cast<unsigned long long>(s.tick_stats().ticks),
-                static_cast<unsigned long long>(s.tick_stats().tick_overruns));
+                static_cast<unsigned long long>(s.tick_stats().tick_overruns),
+                threaded ? " (control lane)" : "");
+    if (threaded) {
+        const sched::TickStats& p = s.tick_stats(sched::kPlanningLane);
+        std::printf("planning lane: %llu ticks, %llu over its %u us budget, longest %lld us\n",
+                    static_cast<unsigned long long>(p.ticks),
+                    static_cast<unsigned long long>(p.tick_overruns),
+                    s.lane_budget_us(sched::kPlanningLane), static_cast<long long>(p.max_tick_us));
+    }
     for (std::size_t i = 0; i < s.task_count(); ++i) {
         const sched::TaskStats& t = s.stats(i);
         std::printf(
@@ -312,10 +326,19 @@ int main(int argc, char** argv) {
     const std::string camera_text =
         use_hil ? std::to_string(socket_cameras.cameras()) + " over the HIL socket"
                 : sensors.description;
+    // The planning lane has a thread of its own, so a long plan never delays a setpoint; in
+    // lockstep (HIL) and while logging (a log holds one sequence of hal reads) both lanes
+    // share the main thread.
+    const bool threaded = !use_hil && !logging && !a.inline_planning;
+    const char* planning_text = threaded  ? "own thread, below the control lane"
+                                : use_hil ? "inline (HIL lockstep)"
+                                : logging ? "inline (flight log: one sequence of hal reads)"
+                                          : "inline (--inline-planning)";
     print_summary(a, link_config, *stack, a.params_path, rt, camera_text.c_str(),
                   use_hil && depth != nullptr ? "HIL socket"
                   : depth != nullptr          ? "V4L2 Z16"
-                                              : "none (the map stays empty)");
+                                              : "none (the map stays empty)",
+                  planning_text);
 
     enum class Phase { kConnecting, kRunning, kStopping } phase = Phase::kConnecting;
     const Duration period = stack->scheduler().tick_period();
@@ -327,6 +350,14 @@ int main(int argc, char** argv) {
         a.land_on_exit ? hal::AutopilotCommand::kLand : hal::AutopilotCommand::kHold;
     int exit_code = 0;
     bool ended = false;
+    platform::LaneThread planning;
+    if (threaded) {
+        std::string warning;
+        planning.start(
+            posix_clock, period, [&stack]() { stack->tick_lane(sched::kPlanningLane); }, 10,
+            warning);
+        if (!warning.empty()) std::cerr << "warning: " << warning << "\n";
+    }
     while (true) {
         if (use_hil) {
             hil::TimeStep step;
@@ -356,7 +387,12 @@ int main(int argc, char** argv) {
         now = clock.now();
         ++steps;
         driver.service(now);
-        if (phase != Phase::kStopping) stack->tick();
+        if (phase != Phase::kStopping) {
+            if (threaded)
+                stack->tick_lane(sched::kControlLane);
+            else
+                stack->tick();
+        }
         if (use_hil) endpoint.send_ack(hil::Ack{now, uart.bytes_written()});
 
         if (phase == Phase::kConnecting) {
@@ -366,6 +402,8 @@ int main(int argc, char** argv) {
                 print_link(driver, now);
                 if (a.start && logging)
                     flight_log.command(stack->tracker(), flightlog::TrackerCommand::kStartTracking);
+                else if (a.start && threaded)
+                    (void)stack->queue_command(tracker::StackCommand::kStartTracking);
                 else if (a.start)
                     stack->tracker().command_start_tracking();
             } else if ((now - started).seconds() > a.link_timeout_s) {
@@ -383,6 +421,7 @@ int main(int argc, char** argv) {
             if (driver.command(exit_command) != Status::kOk)
                 std::cerr << "kestrel_flight: the exit command could not be queued (link down)\n";
             phase = Phase::kStopping;
+            planning.stop();  // nothing it plans is flown any more
             stop_deadline = now + Duration::from_seconds(3.0);
         }
         if (phase == Phase::kStopping &&
@@ -394,6 +433,7 @@ int main(int argc, char** argv) {
         }
     }
 
+    planning.stop();
     print_link(driver, now);
     const auto& c = driver.counters();
     std::printf("tracker: %s, %llu plans committed, %llu detections used, %llu depth frames\n",
@@ -401,7 +441,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(stack->tracker().counters().plans_committed),
                 static_cast<unsigned long long>(stack->tracker().counters().detections_used),
                 static_cast<unsigned long long>(stack->tracker().counters().depth_frames));
-    print_tasks(stack->scheduler());
+    print_tasks(stack->scheduler(), threaded);
     std::printf("driver: %llu setpoints, %llu commands (%llu failed), %llu timesync samples\n",
                 static_cast<unsigned long long>(c.setpoints_sent),
                 static_cast<unsigned long long>(c.commands_sent),
