@@ -62,10 +62,12 @@ def main(results_path, out_path):
         if ir(b, "map") is not None and ir(b, "predict") is not None:
             out["sense"] = ("map + %d x predict" % DETECTIONS_PER_SENSE,
                             ir(b, "map") + DETECTIONS_PER_SENSE * ir(b, "predict"))
-        # A cycle either tracks (hybrid A*) or re-locates (grid A*), then runs the back-end.
+        # A cycle either tracks (hybrid A*) or re-locates (grid A*; the repair's bridges share
+        # its expansion budget), builds a corridor (twice when a re-location's joined path
+        # fails), then runs the back-end.
         search = max(ir(b, "search_budget") or 0, ir(b, "grid_relocate") or 0)
-        out["plan"] = ("max(search_budget, grid_relocate) + backend",
-                       search + (ir(b, "backend") or 0))
+        out["plan"] = ("max(search_budget, grid_relocate) + 2 x corridor + backend",
+                       search + 2 * (ir(b, "corridor") or 0) + (ir(b, "backend") or 0))
         return out
 
     failed = []
@@ -88,8 +90,10 @@ def main(results_path, out_path):
     w("  or equal (map 128x128, rays 20000, nodes 8000, pieces 16, L-BFGS 64/8), so the counts at")
     w("  sitl capacities are used for rpi4 unscaled: an upper bound, not a measurement of the rpi4")
     w("  build.")
-    w("- The plan task is composed of its stages' worst cases; the corridor, the repair of a")
-    w("  prediction and the safety checks of a cycle are not in a fixture yet (see the margin).")
+    w("- The plan task is composed of its stages' worst cases (search or re-location, two")
+    w("  corridors, back-end); the safety checks of a cycle (the committed trajectory and a brake")
+    w("  after it against the map, at most `tracker_safety_max_samples` samples) and the state")
+    w("  machine are not in a fixture (see the margin).")
     w("- Cache misses, interrupts and the OS are not modelled; the margin must cover them.")
     w("")
     w("## Work counters (machine-independent)")

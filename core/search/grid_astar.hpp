@@ -29,9 +29,10 @@ class GridAStar final : public GridPathPlanner {
         return Status::kOk;
     }
 
+    using GridPathPlanner::find_path;
     GridStatus find_path(const map::OccupancyQuery& map, const Eigen::Vector3d& from,
                          const Eigen::Vector3d& to, IVector<Eigen::Vector3d>& path,
-                         GridCounters& counters) override;
+                         GridCounters& counters, std::uint32_t expansion_limit) override;
 
   private:
     struct Node {
@@ -72,7 +73,7 @@ class GridAStar final : public GridPathPlanner {
 template <std::size_t N>
 GridStatus GridAStar<N>::find_path(const map::OccupancyQuery& map, const Eigen::Vector3d& from,
                                    const Eigen::Vector3d& to, IVector<Eigen::Vector3d>& path,
-                                   GridCounters& counters) {
+                                   GridCounters& counters, std::uint32_t expansion_limit) {
     counters = GridCounters{};
     path.clear();
     nodes_.clear();
@@ -116,7 +117,8 @@ GridStatus GridAStar<N>::find_path(const map::OccupancyQuery& map, const Eigen::
     (void)index_.insert(grid::cell_key(0, 0, 0), 0);
     (void)open_.push({root_h, 0.0, 0});
     std::uint32_t best = 0;
-    const auto budget = static_cast<std::uint32_t>(config_.max_expansions);
+    const std::uint32_t configured = static_cast<std::uint32_t>(config_.max_expansions);
+    const std::uint32_t budget = expansion_limit < configured ? expansion_limit : configured;
     while (!open_.empty()) {
         const Entry entry = open_.pop();
         Node& node = nodes_[entry.node];

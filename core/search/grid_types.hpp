@@ -32,11 +32,20 @@ struct GridCounters {
 // Cells are the lattice from + resolution * (i, j, k): the start is a cell centre, so a free
 // start point is a free cell. The path is `from`, the cells in between, the goal cell and, if
 // it differs from it and is free, `to` itself (within 1.5 cell diagonals of the goal cell).
+// `expansion_limit` lowers the configured expansion budget for one call (several searches
+// sharing one budget); kGridNoLimit keeps it.
+inline constexpr std::uint32_t kGridNoLimit = 0xFFFFFFFFu;
+
 class GridPathPlanner {
   public:
     virtual GridStatus find_path(const map::OccupancyQuery& map, const Eigen::Vector3d& from,
                                  const Eigen::Vector3d& to, IVector<Eigen::Vector3d>& path,
-                                 GridCounters& counters) = 0;
+                                 GridCounters& counters, std::uint32_t expansion_limit) = 0;
+    GridStatus find_path(const map::OccupancyQuery& map, const Eigen::Vector3d& from,
+                         const Eigen::Vector3d& to, IVector<Eigen::Vector3d>& path,
+                         GridCounters& counters) {
+        return find_path(map, from, to, path, counters, kGridNoLimit);
+    }
 
   protected:
     ~GridPathPlanner() = default;

@@ -22,7 +22,8 @@ const char* to_string(RepairStatus status) {
 
 RepairStatus repair_path(const map::OccupancyQuery& map, const corridor::PathCurve& predicted,
                          GridPathPlanner& planner, IVector<Eigen::Vector3d>& scratch,
-                         IVector<Eigen::Vector3d>& out, RepairCounters& counters) {
+                         IVector<Eigen::Vector3d>& out, RepairCounters& counters,
+                         std::uint32_t expansion_budget) {
     counters = RepairCounters{};
     out.clear();
     const double duration = predicted.duration();
@@ -49,8 +50,10 @@ RepairStatus repair_path(const map::OccupancyQuery& map, const corridor::PathCur
             continue;
         }
         if (in_gap && have_free) {
+            const std::uint32_t left = expansion_budget - counters.grid_expansions;
+            if (left == 0) return RepairStatus::kPartial;
             GridCounters grid;
-            const GridStatus s = planner.find_path(map, last_free, p, scratch, grid);
+            const GridStatus s = planner.find_path(map, last_free, p, scratch, grid, left);
             counters.grid_expansions += grid.expansions;
             if (s != GridStatus::kReached) return RepairStatus::kPartial;
             ++counters.bridges;

@@ -31,9 +31,12 @@ struct RepairCounters {
     bool trimmed_tail = false;  // the path ended inside an obstacle
 };
 
-// `scratch` holds one grid A* answer at a time (its capacity bounds a bridge's length).
+// `scratch` holds one grid A* answer at a time (its capacity bounds a bridge's length). All
+// bridges together expand at most `expansion_budget` cells (what a re-location's grid search
+// left of its budget): a bridge the rest of it cannot finish ends the repair (kPartial).
 RepairStatus repair_path(const map::OccupancyQuery& map, const corridor::PathCurve& predicted,
                          GridPathPlanner& planner, IVector<Eigen::Vector3d>& scratch,
-                         IVector<Eigen::Vector3d>& out, RepairCounters& counters);
+                         IVector<Eigen::Vector3d>& out, RepairCounters& counters,
+                         std::uint32_t expansion_budget = kGridNoLimit);
 
 }  // namespace kestrel::search

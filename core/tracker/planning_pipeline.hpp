@@ -76,10 +76,15 @@ class PlanningPipeline {
             return PlanOutcome::kSearchFailed;
         }
         bool joined = false;
+        const std::size_t grid_points = points_.size();
         if (predicted != nullptr && status.grid == search::GridStatus::kReached) {
+            // The bridges share what the grid search left of its expansion budget, so one
+            // re-location cycle expands at most search_grid_max_expansions cells in all.
+            const auto budget = static_cast<std::uint32_t>(config_->grid.max_expansions);
             search::RepairCounters repair;
-            const search::RepairStatus r =
-                search::repair_path(map, *predicted, grid_, scratch_, repaired_, repair);
+            const search::RepairStatus r = search::repair_path(
+                map, *predicted, grid_, scratch_, repaired_, repair,
+                budget > counters.expansions ? budget - counters.expansions : 0u);
             if (r == search::RepairStatus::kClear || r == search::RepairStatus::kRepaired ||
                 r == search::RepairStatus::kPartial) {
                 joined = append_points(repaired_);
@@ -88,9 +93,9 @@ class PlanningPipeline {
         const corridor::PolylinePath path(points_, config_->relocate_speed);
         PlanOutcome corridor = build_corridor(map, path, status);
         if (corridor != PlanOutcome::kCommitted && joined) {
-            // The join may cut a corner the grid path avoided: fall back to the grid path.
-            search::GridCounters again;
-            status.grid = grid_.find_path(map, start.p, goal, points_, again);
+            // The join may cut a corner the grid path avoided: fall back to the grid path (the
+            // front of points_; searching it again would find the same one).
+            while (points_.size() > grid_points) points_.pop_back();
             corridor = build_corridor(map, corridor::PolylinePath(points_, config_->relocate_speed),
                                       status);
         }

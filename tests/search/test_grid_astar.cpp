@@ -184,6 +184,37 @@ TEST(PathRepair, BridgesObstaclesWithGridPathsAndKeepsFreeParts) {
     EXPECT_TRUE(counters.trimmed_tail);
 }
 
+// A re-location's bridges share one expansion budget: a path through three pillars needs three
+// bridges, and with the budget of fewer than all three the repair stops, partial, within it.
+TEST(PathRepair, AllBridgesTogetherStayWithinTheSharedExpansionBudget) {
+    std::vector<sim::Obstacle> pillars;
+    for (double x : {1.5, 3.0, 4.5}) {
+        sim::Obstacle pillar;
+        pillar.center = Eigen::Vector2d(x, 0);
+        pillar.radius = 0.4;
+        pillars.push_back(pillar);
+    }
+    const sim::World world = test::empty_world(pillars);
+    auto astar = std::make_unique<GridAStar<20000>>();
+    StaticVector<Eigen::Vector3d, 256> scratch;
+    StaticVector<Eigen::Vector3d, 512> out;
+    const Line through(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(6, 0, 1), 2.0);
+    RepairCounters unlimited;
+    ASSERT_EQ(repair_path(world, through, *astar, scratch, out, unlimited),
+              RepairStatus::kRepaired);
+    ASSERT_EQ(unlimited.bridges, 3u);
+    const std::uint32_t budget = unlimited.grid_expansions - 1;
+    RepairCounters limited;
+    EXPECT_EQ(repair_path(world, through, *astar, scratch, out, limited, budget),
+              RepairStatus::kPartial);
+    EXPECT_LE(limited.grid_expansions, budget);
+    EXPECT_EQ(limited.bridges, 2u) << "the first two bridges fit, the third ran out";
+    RepairCounters none;
+    EXPECT_EQ(repair_path(world, through, *astar, scratch, out, none, 0u), RepairStatus::kPartial);
+    EXPECT_EQ(none.grid_expansions, 0u);
+    EXPECT_EQ(none.bridges, 0u);
+}
+
 TEST(GridAStar, NoHeapOverManyCalls) {
     const sim::World world = test::benchmark_world(4, Eigen::Vector2d(0, 0));
     auto astar = std::make_unique<GridAStar<20000>>();

@@ -112,6 +112,15 @@ TEST(WcetFixtures, GridSearchInAClosedRoomSpendsItsPoolOrBudget) {
     EXPECT_GT(r.counter("path_points").value, 1) << "a partial path towards the goal";
 }
 
+TEST(WcetFixtures, CorridorFillsItsCubeCapacity) {
+    const FixtureReport r = run_fixture("corridor");
+    expect_within_budgets(r);
+    EXPECT_EQ(r.status, "capacity");
+    const WorkCounter cubes = r.counter("cubes");
+    EXPECT_EQ(cubes.value, cubes.budget);
+    EXPECT_GE(r.counter("box_checks").value, cubes.value) << "every cube grew";
+}
+
 TEST(WcetFixtures, BackendFillsThePiecesAndSpendsItsEvaluationBudget) {
     const FixtureReport r = run_fixture("backend");
     expect_within_budgets(r);
