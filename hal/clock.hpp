@@ -2,6 +2,9 @@
 // this interface, so tests and the simulator can drive time themselves.
 #pragma once
 
+#include <atomic>
+#include <cstdint>
+
 #include "base/time.hpp"
 
 namespace kestrel::hal {
@@ -12,16 +15,19 @@ class Clock {
     virtual Timestamp now() const = 0;
 };
 
-// A clock that moves only when told to: simulation, replay and tests.
+// A clock that moves only when told to: simulation, replay and tests. Set by one thread, read
+// by any (a test may tick the two scheduler lanes from two threads).
 class ManualClock final : public Clock {
   public:
-    explicit ManualClock(Timestamp start = Timestamp()) : now_(start) {}
-    Timestamp now() const override { return now_; }
-    void advance(Duration d) { now_ = now_ + d; }
-    void set(Timestamp t) { now_ = t; }
+    explicit ManualClock(Timestamp start = Timestamp()) : now_us_(start.us()) {}
+    Timestamp now() const override {
+        return Timestamp::from_us(now_us_.load(std::memory_order_acquire));
+    }
+    void advance(Duration d) { set(now() + d); }
+    void set(Timestamp t) { now_us_.store(t.us(), std::memory_order_release); }
 
   private:
-    Timestamp now_;
+    std::atomic<std::int64_t> now_us_;
 };
 
 }  // namespace kestrel::hal

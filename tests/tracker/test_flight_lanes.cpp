@@ -59,6 +59,23 @@ TEST(FlightLanes, AStallLongerThanTheStateQueueDropsAndCountsStatesAndRecovers) 
         << to_string(h.tracker().state());
 }
 
+// The lanes in two threads: the operator's command crosses to the planning lane, its requests
+// back to the control lane, and the vehicle arms, enters offboard and climbs on the stream.
+TEST(FlightLanes, TakeOffWithTheLanesInTwoThreadsThreaded) {
+    Harness h;
+    h.detections_on = false;
+    ASSERT_TRUE(h.stack().queue_command(StackCommand::kStartTracking));
+    h.run_threaded(5.0);
+    EXPECT_TRUE(h.vehicle().armed);
+    EXPECT_EQ(h.vehicle().mode, hal::FlightMode::kOffboard);
+    EXPECT_GT(h.vehicle().position.z(), 1.0) << "climbed towards the take-off height";
+    EXPECT_EQ(h.tracker().state(), TrackerState::kWaitForTarget);
+    EXPECT_GT(h.stack().setpoints(), 100u);
+    EXPECT_GT(h.stack().scheduler().tick_stats(sched::kPlanningLane).ticks, 0u);
+    EXPECT_EQ(h.stack().lane_inputs_dropped(), 0u);
+    EXPECT_EQ(h.stack().requests_dropped(), 0u);
+}
+
 TEST(FlightLanes, TheTaskTablePutsShortTasksInTheControlLaneAndChecksThePlanningDeadline) {
     TaskRates rates;
     sched::Task* none = nullptr;

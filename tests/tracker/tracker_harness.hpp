@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <ostream>
+#include <thread>
 #include <vector>
 
 #include "hal/fakes.hpp"
@@ -65,8 +68,8 @@ class Harness {
     double time() const { return clock_.now().seconds(); }
 
     // A perfect sensor: the space around the vehicle is known, free except for the walls.
-    void observe_around_vehicle() {
-        const Eigen::Vector3d p = state_.position;
+    void observe_around_vehicle() { observe_around(state_.position); }
+    void observe_around(const Eigen::Vector3d& p) {
         tracker().occupancy().mark_free(
             Eigen::AlignedBox3d(Eigen::Vector3d(p.x() - 3.5, p.y() - 3.5, 0.0),
                                 Eigen::Vector3d(p.x() + 3.5, p.y() + 3.5, 3.0)));
@@ -91,6 +94,31 @@ class Harness {
             if (++observe_phase_ % 20 == 1) observe_around_vehicle();  // 10 Hz
             if (each_tick) each_tick();
         }
+    }
+
+    // Both lanes in threads of their own, for `seconds` of 5 ms ticks: this thread advances the
+    // clock, flies the autopilot and ticks the control lane; a second thread ticks the planning
+    // lane as often as it can, so the lanes meet at whatever points the threads' timing gives.
+    // No target; the planning thread marks the map around where the tracker last saw the
+    // vehicle (the map is the planning lane's).
+    void run_threaded(double seconds) {
+        std::atomic<bool> done{false};
+        std::thread planning([&]() {
+            while (!done.load()) {
+                observe_around(tracker().vehicle().position);
+                stack_->tick_lane(sched::kPlanningLane);
+                std::this_thread::sleep_for(std::chrono::microseconds(100));
+            }
+        });
+        const int ticks = static_cast<int>(std::lround(seconds / 0.005));
+        for (int i = 0; i < ticks; ++i) {
+            clock_.advance(Duration::from_ms(5));
+            fly_autopilot();
+            stack_->tick_lane(sched::kControlLane);
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+        done.store(true);
+        planning.join();
     }
 
     bool detections_on = true;
