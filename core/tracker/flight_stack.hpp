@@ -79,9 +79,6 @@ inline std::array<std::uint32_t, sched::kMaxLanes> flight_lane_budgets(const Tas
     return {1'000'000 / r.link_hz, 1'000'000 / r.plan_hz};
 }
 
-// Operator commands for a stack whose planning lane runs in its own thread (queue_command()).
-enum class StackCommand : std::uint8_t { kTakeoff, kStartTracking, kStopTracking, kLand };
-
 template <typename Caps>
 class FlightStack {
   public:
@@ -134,7 +131,7 @@ class FlightStack {
     void tick_lane(std::uint8_t lane) { scheduler_.tick_lane(lane); }
     // Any thread but the planning lane's; applied at the planning lane's next task. False when
     // the queue is full.
-    bool queue_command(StackCommand command) { return commands_.push(command); }
+    bool queue_command(TrackerCommand command) { return commands_.push(command); }
 
     TrackerType& tracker() { return tracker_; }
     const TrackerType& tracker() const { return tracker_; }
@@ -208,23 +205,8 @@ class FlightStack {
             LaneInput done;
             (void)lane_inputs_.pop(done);
         }
-        StackCommand command;
-        while (commands_.pop(command)) {
-            switch (command) {
-                case StackCommand::kTakeoff:
-                    tracker_.command_takeoff();
-                    break;
-                case StackCommand::kStartTracking:
-                    tracker_.command_start_tracking();
-                    break;
-                case StackCommand::kStopTracking:
-                    tracker_.command_stop_tracking();
-                    break;
-                case StackCommand::kLand:
-                    tracker_.command_land();
-                    break;
-            }
-        }
+        TrackerCommand command;
+        while (commands_.pop(command)) (void)tracker_.command(command);
     }
     // The snapshot for the setpoint stream and the requests for the health task.
     void publish() {
@@ -278,7 +260,7 @@ class FlightStack {
     SpscQueue<LaneInput, kLaneInputs> lane_inputs_;
     LatestValue<typename TrackerType::Snapshot> snapshots_;
     SpscQueue<Request, 16> requests_;
-    SpscQueue<StackCommand, 8> commands_;
+    SpscQueue<TrackerCommand, 8> commands_;
     StaticVector<hal::TargetDetection, kDetectionsPerPoll> detections_;
     std::uint64_t setpoint_failures_ = 0;
     std::uint64_t command_failures_ = 0;

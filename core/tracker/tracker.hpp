@@ -84,6 +84,24 @@ class Tracker {
     void command_start_tracking() { pending_command_ = Command::kStartTracking; }
     void command_stop_tracking() { pending_command_ = Command::kStopTracking; }
     void command_land() { pending_command_ = Command::kLand; }
+    // The same by value; false for a value that names no command.
+    bool command(TrackerCommand command) {
+        switch (command) {
+            case TrackerCommand::kTakeoff:
+                command_takeoff();
+                return true;
+            case TrackerCommand::kStartTracking:
+                command_start_tracking();
+                return true;
+            case TrackerCommand::kStopTracking:
+                command_stop_tracking();
+                return true;
+            case TrackerCommand::kLand:
+                command_land();
+                return true;
+        }
+        return false;
+    }
 
     // --- inputs -------------------------------------------------------------------------------
     void on_vehicle_state(const hal::VehicleState& state);

@@ -13,6 +13,9 @@
 
 namespace kestrel::tracker {
 
+// What an operator (ground station, command line, mission script) asks of the tracker.
+enum class TrackerCommand : std::uint8_t { kTakeoff, kStartTracking, kStopTracking, kLand };
+
 enum class TrackerState : std::uint8_t {
     kIdle,           // on the ground, not commanding
     kTakeoff,        // arming, entering offboard, climbing to the tracking height

@@ -60,27 +60,7 @@ bool is_input(RecordType type);
 bool is_decision(RecordType type);
 bool is_known(std::uint8_t type);
 
-enum class TrackerCommand : std::uint8_t { kTakeoff, kStartTracking, kStopTracking, kLand };
-
-// Gives `command` to the tracker (recording and replay both); false for an unknown value.
-template <typename Tracker>
-bool apply_tracker_command(Tracker& tracker, TrackerCommand command) {
-    switch (command) {
-        case TrackerCommand::kTakeoff:
-            tracker.command_takeoff();
-            return true;
-        case TrackerCommand::kStartTracking:
-            tracker.command_start_tracking();
-            return true;
-        case TrackerCommand::kStopTracking:
-            tracker.command_stop_tracking();
-            return true;
-        case TrackerCommand::kLand:
-            tracker.command_land();
-            return true;
-    }
-    return false;
-}
+using tracker::TrackerCommand;  // recorded as its u8 value
 
 // Which build a log belongs to: replay needs the same board and capacities.
 struct BoardIdentity {

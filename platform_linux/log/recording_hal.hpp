@@ -113,7 +113,7 @@ class FlightRecorder {
     template <typename Tracker>
     void command(Tracker& tracker, TrackerCommand command) {
         record_tracker_command(writer_, command);
-        apply_tracker_command(tracker, command);
+        tracker.command(command);
     }
     template <typename Tracker>
     void external_prediction(Tracker& tracker, const predict::TargetPrediction& p, Timestamp now) {

@@ -18,7 +18,7 @@ using Stack = tracker::FlightStack<tracker::BoardCapacities>;
 bool apply_command(Stack::TrackerType& tracker, const Record& r) {
     ByteReader br = r.reader();
     const auto command = static_cast<TrackerCommand>(br.u8());
-    return !br.failed() && apply_tracker_command(tracker, command);
+    return !br.failed() && tracker.command(command);
 }
 
 }  // namespace

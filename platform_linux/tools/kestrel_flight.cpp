@@ -403,7 +403,7 @@ int main(int argc, char** argv) {
                 if (a.start && logging)
                     flight_log.command(stack->tracker(), flightlog::TrackerCommand::kStartTracking);
                 else if (a.start && threaded)
-                    (void)stack->queue_command(tracker::StackCommand::kStartTracking);
+                    (void)stack->queue_command(tracker::TrackerCommand::kStartTracking);
                 else if (a.start)
                     stack->tracker().command_start_tracking();
             } else if ((now - started).seconds() > a.link_timeout_s) {

@@ -8,12 +8,6 @@
 namespace kestrel::tracker::test {
 namespace {
 
-void start_tracking(Harness& h) {
-    h.tracker().command_start_tracking();
-    h.run(5.0);
-    ASSERT_EQ(h.tracker().state(), TrackerState::kTracking);
-}
-
 TEST(FlightLanes, SetpointsKeepFlowingFromTheLastPlanWhileThePlanningLaneStalls) {
     Harness h;
     start_tracking(h);
@@ -64,7 +58,7 @@ TEST(FlightLanes, AStallLongerThanTheStateQueueDropsAndCountsStatesAndRecovers) 
 TEST(FlightLanes, TakeOffWithTheLanesInTwoThreadsThreaded) {
     Harness h;
     h.detections_on = false;
-    ASSERT_TRUE(h.stack().queue_command(StackCommand::kStartTracking));
+    ASSERT_TRUE(h.stack().queue_command(TrackerCommand::kStartTracking));
     h.run_threaded(5.0);
     EXPECT_TRUE(h.vehicle().armed);
     EXPECT_EQ(h.vehicle().mode, hal::FlightMode::kOffboard);

@@ -10,12 +10,6 @@
 namespace kestrel::tracker::test {
 namespace {
 
-void take_off_and_track(Harness& h) {
-    h.tracker().command_start_tracking();
-    h.run(5.5);
-    ASSERT_EQ(h.tracker().state(), TrackerState::kTracking);
-}
-
 // Consecutive setpoints of a continuous trajectory within v_max / a_max differ by at most what
 // those limits allow in one setpoint period; a jump in p, v or a at a stitch would not.
 void expect_continuous_setpoints(Harness& h, double seconds) {
@@ -53,7 +47,7 @@ TEST(TrackerSafety, StitchesAreContinuousWhileTrackingAndSwitchingStates) {
         if (s < 8.0) return Eigen::Vector3d(6.8, 1.2 * (s - 4.0), 1.0);
         return Eigen::Vector3d(6.8, 4.8, 1.0);
     };
-    take_off_and_track(h);
+    start_tracking(h);
     expect_continuous_setpoints(h, 8.0);
     h.detections_on = false;  // relocate, then hold
     expect_continuous_setpoints(h, 6.0);
@@ -65,7 +59,7 @@ TEST(TrackerSafety, StitchesAreContinuousWhileTrackingAndSwitchingStates) {
 
 TEST(CommittedTrajectory, NewPlanStartsFromTheFlownStateAtTheStitch) {
     Harness h;
-    take_off_and_track(h);
+    start_tracking(h);
     const auto& committed = h.tracker().committed();
     for (int i = 0; i < 40; ++i) {
         const Timestamp now = Timestamp::from_seconds(h.time());
@@ -87,7 +81,7 @@ TEST(CommittedTrajectory, NewPlanStartsFromTheFlownStateAtTheStitch) {
 
 TEST(TrackerSafety, ObstacleOnTheCommittedPathIsCaughtWithinOneCycle) {
     Harness h;
-    take_off_and_track(h);
+    start_tracking(h);
     // A wall appears across the committed trajectory, farther ahead than the vehicle needs to
     // stop but nearer than its plans reach.
     const auto& committed = h.tracker().committed();
@@ -134,7 +128,7 @@ TEST(TrackerSafety, ObstacleOnTheCommittedPathIsCaughtWithinOneCycle) {
 // and then tracks on past it.
 TEST(TrackerSafety, StartInsideAnObstaclesMarginEscapesAndTracksOn) {
     Harness h;
-    take_off_and_track(h);
+    start_tracking(h);
     const double margin = h.tracker().config().map.inflation_radius;
     const Eigen::Vector3d p = h.vehicle().position;
     const double gap = 0.8 * margin;  // from the vehicle's centre to the wall
@@ -161,7 +155,7 @@ TEST(TrackerSafety, NeverLeavesTheGeofence) {
     h.target = [](double t) {
         return Eigen::Vector3d(1.0 + 0.8 * std::max(0.0, t - 5.0), 0.0, 1.0);
     };
-    take_off_and_track(h);
+    start_tracking(h);
     h.run(10.0, [&] {
         EXPECT_TRUE(config.fence.contains(h.vehicle().position))
             << h.vehicle().position.transpose();
@@ -175,7 +169,7 @@ TEST(TrackerSafety, KeepsTheMinimumDistanceToThePerson) {
     h.target = [](double t) {
         return Eigen::Vector3d(3.0 - 0.8 * std::max(0.0, t - 5.0), 0.3, 1.0);
     };
-    take_off_and_track(h);
+    start_tracking(h);
     double nearest = 1e9;
     h.run(8.0, [&] {
         nearest = std::min(nearest, (h.target(h.time()) - h.vehicle().position).head<2>().norm());
@@ -188,7 +182,7 @@ TEST(TrackerSafety, KeepsTheMinimumDistanceToThePerson) {
 
 TEST(TrackerSafety, LateFutureAndBrokenDetectionsAreRejectedAndCounted) {
     Harness h;
-    take_off_and_track(h);
+    start_tracking(h);
     auto& tracker = h.tracker();
     const Timestamp now = Timestamp::from_seconds(h.time());
     hal::TargetDetection d;
@@ -228,7 +222,7 @@ TEST(FlightStack, RunsEveryTaskAtItsRate) {
 
 TEST(TrackerSafety, NoHeapOverAThousandPlanningCycles) {
     Harness h;
-    take_off_and_track(h);
+    start_tracking(h);
     h.target = [](double t) {
         return Eigen::Vector3d(2.0 + 1.5 * std::cos(0.2 * t) * t * 0.1, 2.0 * std::sin(0.3 * t),
                                1.0);

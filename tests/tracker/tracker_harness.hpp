@@ -218,4 +218,11 @@ class Harness {
     std::vector<Eigen::AlignedBox3d> walls_;
 };
 
+// Take-off and climb after a start-tracking command, until the tracker follows the target.
+inline void start_tracking(Harness& h, double seconds = 5.5) {
+    h.tracker().command_start_tracking();
+    h.run(seconds);
+    ASSERT_EQ(h.tracker().state(), TrackerState::kTracking);
+}
+
 }  // namespace kestrel::tracker::test
