@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up (if needed), builds and runs the tests: every test in the host build, all but *Slow* in
-# the sanitizer build, and the tests of what flies in the aarch64 and armhf builds under qemu.
+# the sanitizer build, and the tests of what flies in the aarch64 and armhf builds under qemu;
+# then the fuzz smoke runs and the worst-case timing check (scripts/wcet.sh).
 # Prints each ctest summary and how long every stage took; exits non-zero on any failure.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -39,6 +40,17 @@ for preset in host host-debug aarch64 armhf; do
   fi
 done
 stage "fuzz smoke" scripts/fuzz.sh --smoke
+# The worst-case check (every stage within its task budget, every lane within its tick or
+# deadline) on the host build just made; the report goes to a scratch file, not docs/.
+wcet_check() {
+  local out
+  out=$(mktemp)
+  KESTREL_WCET_OUT="$out" scripts/wcet.sh | tail -n 3
+  local rc=${PIPESTATUS[0]}
+  rm -f "$out"
+  return "$rc"
+}
+stage "worst-case timing" wcet_check
 arm_binaries() {
   local listing
   listing=$(file build/aarch64/bin/*) || return 1

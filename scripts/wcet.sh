@@ -7,7 +7,8 @@
 # lanes. Exits non-zero when a stage's or a task's estimated worst case exceeds its declared
 # budget, a lane's budgets do not fit it, or a count does not repeat.
 # KESTREL_WCET_BUILD_DIR=<dir> uses an already configured host build directory instead of the
-# preset's (engineers sharing a tree build in their own directories).
+# preset's (engineers sharing a tree build in their own directories); KESTREL_WCET_OUT=<file>
+# writes the report there instead of docs/timing_budget.md (scripts/test.sh checks only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -54,6 +55,7 @@ for board in "${boards[@]}"; do
   done
 done
 
-python3 scripts/wcet_report.py "$results" docs/timing_budget.md || status=1
-echo "wrote docs/timing_budget.md"
+out_file=${KESTREL_WCET_OUT:-docs/timing_budget.md}
+python3 scripts/wcet_report.py "$results" "$out_file" || status=1
+echo "wrote $out_file"
 exit $status

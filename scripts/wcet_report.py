@@ -146,25 +146,30 @@ def main(results_path, out_path):
     w("")
     w("The scheduler has two lanes (`core/sched/scheduler.hpp`). The **control lane** (link,")
     w("setpoint, health) admits its due tasks while their declared budgets fit in the tick. The")
-    w("**planning lane** (sense, plan) runs in its own thread on the flight computer; its budget")
-    w("per tick is the plan period, which is also the plan's deadline: a plan is published to the")
-    w("control lane when it ends, and it stitches onto the committed trajectory")
-    w("`tracker_replan_latency_s` (at least one plan period, checked at start-up) after its")
-    w("release. The lane is non-preemptive, so a plan may wait for one sense run first: its worst")
-    w("response is sense + plan.")
+    w("**planning lane** (sense, plan) runs in its own thread on the flight computer. A plan is")
+    w("published to the control lane when it ends and stitches onto the committed trajectory")
+    w("`tracker_replan_latency_s` after its release: that is its deadline. It must not lie beyond")
+    w("the next plan's release (the shortest gap between two releases: the plan period rounded")
+    w("down to whole ticks), and sense + plan must fit before it (both checked at start-up). The")
+    w("lane is non-preemptive, so a plan may wait for one sense run first: its worst response is")
+    w("sense + plan.")
     w("")
-    w("| board | tick µs | control lane: link + setpoint + health µs | scheduler overhead µs | plan period µs | sense + plan declared µs | worst response est. µs | margin | planning utilisation (est. x rate) |")
-    w("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    w("| board | tick µs | control lane: link + setpoint + health µs | scheduler overhead µs | shortest gap between plans µs | deadline (replan latency) µs | sense + plan declared µs | worst response est. µs | margin | planning utilisation (est. x rate) |")
+    w("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for b in boards:
         tick = int(1e6 / b["link_hz"])
         control = sum(b[t + "_us"] for t in CONTROL)
         if control > tick:
             failed.append("%s: control lane budgets %d µs exceed the %d µs tick"
                           % (b["name"], control, tick))
-        deadline = int(1e6 / b["plan_hz"])
+        gap = int(1e6 / b["plan_hz"]) // tick * tick
+        deadline = round(float(b["params"]["tracker_replan_latency_s"]) * 1e6)
         declared = b["sense_us"] + b["plan_us"]
+        if deadline > gap:
+            failed.append("%s: replan latency %d µs beyond the next plan's release (%d µs)"
+                          % (b["name"], deadline, gap))
         if declared > deadline:
-            failed.append("%s: sense + plan budgets %d µs exceed the plan period %d µs"
+            failed.append("%s: sense + plan budgets %d µs exceed the deadline %d µs"
                           % (b["name"], declared, deadline))
         ts = tasks(b)
         response = est_us(ts["sense"][1], b) + est_us(ts["plan"][1], b)
@@ -173,8 +178,8 @@ def main(results_path, out_path):
                           % (b["name"], response, deadline))
         util = (est_us(ts["sense"][1], b) * b["sense_hz"] + est_us(ts["plan"][1], b) * b["plan_hz"]) / 1e6
         sched = est_us(ir(b, "scheduler"), b) if ir(b, "scheduler") is not None else float("nan")
-        w("| %s | %d | %d | %.2f | %d | %d | %.0f | %.0f%% | %.2f |"
-          % (b["name"], tick, control, sched, deadline, declared, response,
+        w("| %s | %d | %d | %.2f | %d | %d | %d | %.0f | %.0f%% | %.2f |"
+          % (b["name"], tick, control, sched, gap, deadline, declared, response,
              100.0 * (deadline - response) / deadline, util))
     w("")
     w("Utilisation above 1 means that if every frame and every plan were at its worst at once,")

@@ -33,12 +33,13 @@ inline constexpr std::uint32_t kHealthHz = 10;
 
 // Declared worst-case time of each task per run, in microseconds. The control lane's tasks
 // (link, setpoint, health) share the tick (1 / kLinkHz); the planning lane's (sense, plan) share
-// the plan period, their deadline: sense + plan must fit in it (the scheduler refuses the table
-// otherwise). Measured times are compared against these for overrun counts, and
-// scripts/wcet.sh checks the worst cases against them.
+// the shortest gap between two plan releases (65 ms at 15 Hz on the 5 ms tick), within which a
+// plan must be published: sense + plan must fit in it (FlightStack refuses the table otherwise).
+// Measured times are compared against these for overrun counts, and scripts/wcet.sh checks the
+// worst cases against them.
 inline constexpr std::uint32_t kLinkBudgetUs = 300;
 inline constexpr std::uint32_t kSenseBudgetUs = 20000;
-inline constexpr std::uint32_t kPlanBudgetUs = 46000;
+inline constexpr std::uint32_t kPlanBudgetUs = 45000;
 inline constexpr std::uint32_t kSetpointBudgetUs = 100;
 inline constexpr std::uint32_t kHealthBudgetUs = 200;
 

@@ -7,7 +7,8 @@
 //     link      poll the vehicle state and link health, hand them to the planning lane
 //     setpoint  sample the newest published snapshot's committed trajectory and send it
 //     health    forward the tracker's autopilot requests
-//   planning lane (long; its budget per tick is the plan period, the plan's deadline):
+//   planning lane (long; its budget per tick is the shortest gap between plan releases, within
+//   which sense + plan must end, flight_lane_budgets()):
 //     plan      the tracker's planning cycle
 //     sense     depth frames into the map, target detections into the predictor
 // The lanes share nothing but three lock-free exchanges: vehicle states and link health to the
@@ -73,10 +74,20 @@ inline std::array<sched::TaskSpec, kFlightTasks> flight_task_table(
         {"health", tasks[4], r.health_hz, r.health_budget_us, 4, sched::kControlLane},
     }};
 }
-// Declared budget per tick of each lane: the control lane has the tick, the planning lane the
-// plan period (a plan must be published before the trajectory it stitches onto has moved on).
+// Declared budget per tick of each lane: the control lane has the tick; the planning lane the
+// shortest time between two plan releases (the plan period rounded down to whole ticks: at
+// 15 Hz on a 5 ms tick, 65 ms). A plan stitches tracker_replan_latency_s after its release, no
+// later than that gap (CommittedTrajectory holds the active and one next trajectory, so the next
+// plan must find its predecessor started) and no earlier than sense + plan can take (it is
+// published when done).
 inline std::array<std::uint32_t, sched::kMaxLanes> flight_lane_budgets(const TaskRates& r) {
-    return {1'000'000 / r.link_hz, 1'000'000 / r.plan_hz};
+    const std::uint32_t tick_us = 1'000'000 / r.link_hz;
+    return {tick_us, (1'000'000 / r.plan_hz) / tick_us * tick_us};
+}
+// The tracker_replan_latency_s the task table allows, in seconds: {earliest, latest}.
+inline std::array<double, 2> replan_latency_window(const TaskRates& r) {
+    return {(static_cast<double>(r.sense_budget_us) + r.plan_budget_us) * 1e-6,
+            flight_lane_budgets(r)[sched::kPlanningLane] * 1e-6};
 }
 
 template <typename Caps>
@@ -104,11 +115,15 @@ class FlightStack {
     Status configure(const TrackerConfig& config, const TaskRates& rates = TaskRates()) {
         if (tracker_.configure(config) != Status::kOk) return Status::kInvalidArgument;
         if (rates.link_hz == 0 || rates.plan_hz == 0) return Status::kInvalidArgument;
-        // The planning lane's tasks must both fit in the plan period, and a plan must stitch
-        // onto the committed trajectory no earlier than its deadline, when it is published.
+        // The planning lane's tasks must both fit between two plan releases, and the stitch
+        // point lies between what they may take and that gap (flight_lane_budgets()).
+        if (rates.link_hz > 1'000'000 || rates.plan_hz > rates.link_hz)
+            return Status::kInvalidArgument;
         const std::array<std::uint32_t, sched::kMaxLanes> lanes = flight_lane_budgets(rates);
-        if (std::uint64_t{rates.sense_budget_us} + rates.plan_budget_us > lanes[1] ||
-            config.replan_latency_s * rates.plan_hz < 1.0 - 1e-9) {
+        const double planning_us = std::uint64_t{rates.sense_budget_us} + rates.plan_budget_us;
+        const double latency_us = config.replan_latency_s * 1e6;
+        if (planning_us > lanes[1] || latency_us < planning_us - 0.5 ||
+            latency_us > lanes[1] + 0.5) {
             return Status::kInvalidArgument;
         }
         generator_.configure(config);

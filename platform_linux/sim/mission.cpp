@@ -139,8 +139,13 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
     }
     auto stack = flightlog::make_stack<Stack>(flight_log.get(), clock, autopilot, faulty_cameras,
                                               &faulty_depth, &log);
-    if (stack->configure(config) != Status::kOk)
-        throw std::runtime_error("the parameters do not make a valid tracker configuration");
+    if (stack->configure(config) != Status::kOk) {
+        const std::array<double, 2> window = tracker::replan_latency_window(tracker::TaskRates());
+        throw std::runtime_error(
+            "the parameters do not make a valid tracker configuration (on this board "
+            "tracker_replan_latency_s must lie in [" +
+            std::to_string(window[0]) + ", " + std::to_string(window[1]) + "] s)");
+    }
     auto& tracker = stack->tracker();
     if (options.measure_time) stack->set_stopwatch(&wall);
     if (!options.measure_time && flight_log) stack->set_stopwatch(&clock);  // unrecorded reads

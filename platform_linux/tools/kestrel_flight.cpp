@@ -309,7 +309,10 @@ int main(int argc, char** argv) {
     auto stack = flightlog::make_stack<Stack>(logging ? &flight_log : nullptr, clock, driver,
                                               cameras, depth, &log);  // the one allocation
     if (stack->configure(tracker_config) != Status::kOk) {
-        std::cerr << "kestrel_flight: the task table or tracker configuration is invalid\n";
+        const std::array<double, 2> window = tracker::replan_latency_window(tracker::TaskRates());
+        std::cerr << "kestrel_flight: the task table or tracker configuration is invalid (on "
+                  << board::kName << " tracker_replan_latency_s must lie in [" << window[0] << ", "
+                  << window[1] << "] s)\n";
         return 2;
     }
     if (use_hil) stack->set_stopwatch(&posix_clock);  // stage times in wall time, not sim time

@@ -82,10 +82,17 @@ TEST(FlightLanes, TheTaskTablePutsShortTasksInTheControlLaneAndChecksThePlanning
     rates.plan_budget_us = 1'000'000 / rates.plan_hz;
     Harness h;
     EXPECT_EQ(h.stack().configure(test_config(), rates), Status::kInvalidArgument);
-    // A plan must stitch no earlier than its deadline.
+    // A plan must stitch no earlier than sense + plan may take...
     TrackerConfig config = test_config();
     config.replan_latency_s = 0.5 / TaskRates().plan_hz;
     EXPECT_EQ(h.stack().configure(config), Status::kInvalidArgument);
+    // ... and no later than the next plan's release, which must find it started.
+    config.replan_latency_s = 1.2 / TaskRates().plan_hz;
+    EXPECT_EQ(h.stack().configure(config), Status::kInvalidArgument);
+    // 15 Hz on a 5 ms tick: releases 65 or 70 ms apart, so the lane has 65 ms.
+    TaskRates fifteen;
+    fifteen.plan_hz = 15;
+    EXPECT_EQ(flight_lane_budgets(fifteen)[sched::kPlanningLane], 65000u);
     EXPECT_EQ(h.stack().configure(test_config()), Status::kOk);
 }
 

@@ -45,6 +45,8 @@ using Stack = FlightStack<SmallCapacities>;
 
 inline TrackerConfig test_config() {
     TrackerConfig config = TrackerConfig::from_params(Params());
+    // The board's task table decides when a plan may stitch (FlightStack::configure).
+    config.replan_latency_s = replan_latency_window(TaskRates())[1];
     config.fence =
         Eigen::AlignedBox3d(Eigen::Vector3d(-30, -30, 0.5), Eigen::Vector3d(30, 30, 2.6));
     return config;
