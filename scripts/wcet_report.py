@@ -62,9 +62,10 @@ def main(results_path, out_path):
         if ir(b, "map") is not None and ir(b, "predict") is not None:
             out["sense"] = ("map + %d x predict" % DETECTIONS_PER_SENSE,
                             ir(b, "map") + DETECTIONS_PER_SENSE * ir(b, "predict"))
-        # A cycle either tracks (hybrid A*) or re-locates (grid A*; the repair's bridges share
-        # its expansion budget), builds a corridor (twice when a re-location's joined path
-        # fails), then runs the back-end.
+        # A cycle either tracks or re-locates, never both. Its plans share one work budget
+        # (PlanningPipeline::begin_cycle): the stand-off and the retreat plan one hybrid A*
+        # budget and one back-end budget, the re-location's grid search and the repair's
+        # bridges one grid budget. Up to two corridors (the retreat plan; a failed join).
         search = max(ir(b, "search_budget") or 0, ir(b, "grid_relocate") or 0)
         out["plan"] = ("max(search_budget, grid_relocate) + 2 x corridor + backend",
                        search + 2 * (ir(b, "corridor") or 0) + (ir(b, "backend") or 0))
@@ -90,8 +91,10 @@ def main(results_path, out_path):
     w("  or equal (map 128x128, rays 20000, nodes 8000, pieces 16, L-BFGS 64/8), so the counts at")
     w("  sitl capacities are used for rpi4 unscaled: an upper bound, not a measurement of the rpi4")
     w("  build.")
-    w("- The plan task is composed of its stages' worst cases (search or re-location, two")
-    w("  corridors, back-end); the safety checks of a cycle (the committed trajectory and a brake")
+    w("- The plan task is composed of its stages' worst cases: a cycle tracks or re-locates, and")
+    w("  every plan it tries shares one hybrid A*, one grid A* and one back-end budget, so the")
+    w("  worst cycle is one search or re-location, two corridors and one back-end call at its")
+    w("  budget. The safety checks of a cycle (the committed trajectory and a brake")
     w("  after it against the map, at most `tracker_safety_max_samples` samples) and the state")
     w("  machine are not in a fixture (see the margin).")
     w("- Cache misses, interrupts and the OS are not modelled; the margin must cover them.")

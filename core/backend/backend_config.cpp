@@ -46,7 +46,7 @@ Status BackendConfig::validate() const {
         penalty_limit_scale <= 1.0 && non_negative(corridor_penalty_weight) &&
         non_negative(corridor_margin_m) && samples_per_piece >= 1 &&
         positive(initial_speed_fraction) && initial_speed_fraction <= 1.0 && max_iterations >= 1 &&
-        max_evaluations >= 1 && max_call_evaluations >= 64 && line_search_trials >= 1 &&
+        max_evaluations >= 1 && max_call_evaluations >= 1 && line_search_trials >= 1 &&
         positive(max_step) && non_negative(gradient_tolerance) &&
         non_negative(decrease_tolerance) && split_rounds >= 0 && recovery_attempts >= 0 &&
         positive(recovery_penalty_gain) && positive(sample_step_s) && sample_step_s <= 0.01 &&

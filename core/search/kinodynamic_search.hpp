@@ -50,8 +50,11 @@ class KinodynamicSearch {
     const SearchConfig& config() const { return core_.config(); }
 
     // Plans from `start` towards the target's future. Fills `result` completely every call.
+    // `expansion_limit` lowers the configured expansion budget for this call (the searches of
+    // one planning cycle share one budget).
     SearchStatus plan(const map::OccupancyQuery& map, const KinoState& start,
-                      const TargetFuture& target, SearchResult& result);
+                      const TargetFuture& target, SearchResult& result,
+                      std::uint32_t expansion_limit = 0xFFFFFFFFu);
 
   private:
     SearchStatus finish(SearchStatus status, std::uint32_t node, const Segment* analytic,
@@ -75,7 +78,8 @@ class KinodynamicSearch {
 
 template <std::size_t N, std::size_t M>
 SearchStatus KinodynamicSearch<N, M>::plan(const map::OccupancyQuery& map, const KinoState& start,
-                                           const TargetFuture& target, SearchResult& result) {
+                                           const TargetFuture& target, SearchResult& result,
+                                           std::uint32_t expansion_limit) {
     result.path.clear();
     result.path.origin = start.position;
     result.counters = SearchCounters{};
@@ -107,7 +111,8 @@ SearchStatus KinodynamicSearch<N, M>::plan(const map::OccupancyQuery& map, const
     (void)open_.push({root.h, 0});
     best_ = 0;
     best_h_ = root.h;
-    const auto budget = static_cast<std::uint32_t>(core_.config().max_expansions);
+    const auto configured = static_cast<std::uint32_t>(core_.config().max_expansions);
+    const std::uint32_t budget = expansion_limit < configured ? expansion_limit : configured;
     const double goal_radius2 = core_.config().goal_radius_m * core_.config().goal_radius_m;
     while (!open_.empty()) {
         const detail::OpenEntry entry = open_.pop();

@@ -27,6 +27,9 @@ class PlanningPipeline {
   public:
     using Trajectory = traj::PiecewiseTrajectory<Caps::kTrajectoryPieces>;
 
+    using Optimizer = backend::TrajectoryOptimizer<Caps::kTrajectoryPieces, Caps::kLbfgsDimension,
+                                                   Caps::kLbfgsHistory>;
+
     PlanningPipeline() = default;
     PlanningPipeline(const PlanningPipeline&) = delete;
     PlanningPipeline& operator=(const PlanningPipeline&) = delete;
@@ -39,11 +42,29 @@ class PlanningPipeline {
     }
     void set_stopwatch(const hal::Clock* stopwatch) { stopwatch_ = stopwatch; }
 
+    // One planning cycle's work budget, shared by every plan the cycle tries (the stand-off
+    // plan and the retreat plan after it, a re-location after a failed tracking plan): the
+    // hybrid A*'s expansions, the grid A*'s (with the repair's bridges) and the back-end's
+    // evaluations. So a cycle's worst case is one of each, whatever it tries.
+    void begin_cycle() {
+        search_left_ = static_cast<std::uint32_t>(config_->search.max_expansions);
+        grid_left_ = static_cast<std::uint32_t>(config_->grid.max_expansions);
+        evaluations_left_ = config_->backend.max_call_evaluations;
+    }
+    std::uint32_t search_expansions_left() const { return search_left_; }
+    std::uint32_t grid_expansions_left() const { return grid_left_; }
+    int backend_evaluations_left() const { return evaluations_left_; }
+    // Enough left for another tracking plan: a search and a back-end run worth the name.
+    bool tracking_budget_left() const {
+        return search_left_ > 0 && evaluations_left_ > 2 * Optimizer::kInitialGuessMaxEvaluations;
+    }
+
     PlanOutcome plan_tracking(const map::OccupancyQuery& map, const traj::KinematicState& start,
                               const search::TargetFuture& goal, Trajectory& out,
                               CycleStatus& status) {
         const Timestamp t0 = now();
-        search_.plan(map, search::KinoState{start.p, start.v}, goal, result_);
+        search_.plan(map, search::KinoState{start.p, start.v}, goal, result_, search_left_);
+        search_left_ -= std::min(search_left_, result_.counters.expansions);
         status.search = result_.status;
         status.expansions = result_.counters.expansions;
         if (result_.status == search::SearchStatus::kStartOccupied ||
@@ -68,7 +89,8 @@ class PlanningPipeline {
                                 CycleStatus& status) {
         const Timestamp t0 = now();
         search::GridCounters counters;
-        status.grid = grid_.find_path(map, start.p, goal, points_, counters);
+        status.grid = grid_.find_path(map, start.p, goal, points_, counters, grid_left_);
+        grid_left_ -= std::min(grid_left_, counters.expansions);
         status.expansions = counters.expansions;
         if (points_.size() < 2 || status.grid == search::GridStatus::kStartOccupied ||
             status.grid == search::GridStatus::kInvalidInput) {
@@ -78,13 +100,11 @@ class PlanningPipeline {
         bool joined = false;
         const std::size_t grid_points = points_.size();
         if (predicted != nullptr && status.grid == search::GridStatus::kReached) {
-            // The bridges share what the grid search left of its expansion budget, so one
-            // re-location cycle expands at most search_grid_max_expansions cells in all.
-            const auto budget = static_cast<std::uint32_t>(config_->grid.max_expansions);
+            // The bridges share what the grid search left of the cycle's grid budget.
             search::RepairCounters repair;
-            const search::RepairStatus r = search::repair_path(
-                map, *predicted, grid_, scratch_, repaired_, repair,
-                budget > counters.expansions ? budget - counters.expansions : 0u);
+            const search::RepairStatus r = search::repair_path(map, *predicted, grid_, scratch_,
+                                                               repaired_, repair, grid_left_);
+            grid_left_ -= std::min(grid_left_, repair.grid_expansions);
             if (r == search::RepairStatus::kClear || r == search::RepairStatus::kRepaired ||
                 r == search::RepairStatus::kPartial) {
                 joined = append_points(repaired_);
@@ -124,8 +144,11 @@ class PlanningPipeline {
     PlanOutcome optimize(const map::OccupancyQuery& map, const traj::KinematicState& start,
                          const traj::KinematicState& end, Trajectory& out, CycleStatus& status) {
         const Timestamp t0 = now();
+        backend::BackendConfig budgeted = config_->backend;
+        budgeted.max_call_evaluations = evaluations_left_;
         const backend::BackendResult r =
-            optimizer_.optimize(config_->backend, map, corridor_.cubes, start, end, out);
+            optimizer_.optimize(budgeted, map, corridor_.cubes, start, end, out);
+        evaluations_left_ -= std::min(evaluations_left_, r.evaluations);
         status.back_us += (now() - t0).us();
         status.backend = r.status;
         status.validation = r.failure;
@@ -153,9 +176,10 @@ class PlanningPipeline {
     search::KinodynamicSearch<Caps::kSearchNodes, Caps::kOpenList> search_;
     search::GridAStar<Caps::kGridNodes> grid_;
     corridor::Corridor<Caps::kCorridorCubes> corridor_;
-    backend::TrajectoryOptimizer<Caps::kTrajectoryPieces, Caps::kLbfgsDimension,
-                                 Caps::kLbfgsHistory>
-        optimizer_;
+    Optimizer optimizer_;
+    std::uint32_t search_left_ = 0;
+    std::uint32_t grid_left_ = 0;
+    int evaluations_left_ = 0;
     search::SearchResult result_;
     StaticVector<Eigen::Vector3d, Caps::kPathPoints> points_;
     StaticVector<Eigen::Vector3d, Caps::kPathPoints> scratch_;

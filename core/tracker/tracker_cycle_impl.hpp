@@ -17,6 +17,7 @@ const CycleStatus& Tracker<Caps>::plan_cycle(Timestamp now) {
     predict_us_since_cycle_ = 0;
     ++counters_.cycles;
     committed_.advance(now);
+    pipeline_.begin_cycle();  // one work budget for every plan this cycle tries
 
     CollisionCheck check;
     const FencedMap fenced(map_, fence());

@@ -25,8 +25,9 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
     const double allowed = std::min(config_.min_target_distance_m, flying_on + 1.0e-3);
     PlanOutcome outcome = PlanOutcome::kNotPlanned;
     // The stand-off plan first; if it passes too near the person, one retreat plan towards a
-    // point twice as far out (bounded work: at most two searches per cycle).
+    // point twice as far out, with what the first left of the cycle's work budget.
     for (int attempt = 0; attempt < 2; ++attempt) {
+        if (attempt == 1 && !pipeline_.tracking_budget_left()) break;
         const double distance = config_.standoff_distance_m * (attempt == 0 ? 1.0 : 2.0);
         const StandoffFuture goal(prediction, start_time, start.p,
                                   Standoff{distance, config_.standoff_height_m}, fence());
