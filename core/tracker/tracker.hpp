@@ -206,7 +206,7 @@ class Tracker {
     bool commit_short_move(Timestamp start_time, const traj::KinematicState& start,
                            const traj::KinematicState& to, const map::OccupancyQuery* map,
                            double speed);
-    bool stop_is_safe(const Trajectory& trajectory, const map::OccupancyQuery& map);
+    bool stop_is_safe(Trajectory& trajectory, const map::OccupancyQuery& map);
     void keep_flying_or_brake(Timestamp now);
     void enter(TrackerState next, TransitionReason reason, Timestamp now);
     void request(hal::AutopilotCommand command, Timestamp now, double value = 0.0);

@@ -197,15 +197,21 @@ void Tracker<Caps>::keep_flying_or_brake(Timestamp now) {
 }
 
 // A trajectory that ends moving is only flown when the vehicle can still stop from its end:
-// if no later plan comes, that brake is what it will fly.
+// if no later plan comes, that brake is what it will fly. A trajectory too short to reach the
+// next plan's stitch point (one replan latency on) gets that brake appended: the stream must
+// never run past an end that is still moving (it would step to rest there).
 template <typename Caps>
-bool Tracker<Caps>::stop_is_safe(const Trajectory& trajectory, const map::OccupancyQuery& map) {
+bool Tracker<Caps>::stop_is_safe(Trajectory& trajectory, const map::OccupancyQuery& map) {
     const traj::KinematicState end = trajectory.state(trajectory.duration());
     if (end.v.norm() < 1.0e-3) return true;
     BrakeConfig brake;
     brake.brake_accel = config_.brake_accel;
     brake.max_accel = config_.backend.max_accel;
-    return plan_brake(end, map, brake).ok();
+    const BrakePlan plan = plan_brake(end, map, brake);
+    if (!plan.ok()) return false;
+    if (trajectory.duration() < config_.replan_latency_s + 1.0e-6)
+        return trajectory.push_back(plan.piece.coeffs, plan.piece.duration);
+    return true;
 }
 
 template <typename Caps>

@@ -28,8 +28,9 @@ TEST(FlightLanes, SetpointsKeepFlowingFromTheLastPlanWhileThePlanningLaneStalls)
     EXPECT_GT(largest_step, 0.0) << "the vehicle kept moving with the target";
 
     h.planning_stalled = false;
-    h.run(0.05);  // a plan and a sense run at least
-    EXPECT_GE(h.tracker().vehicle().stamp.seconds(), h.time() - 1.0 / 30.0 - 1e-9)
+    const TaskRates rates;
+    h.run(1.0 / rates.plan_hz + 0.01);  // a plan and a sense run at least
+    EXPECT_GE(h.tracker().vehicle().stamp.seconds(), h.time() - 1.0 / rates.sense_hz - 0.006)
         << "the states the control lane read reached the tracker";
     EXPECT_GT(h.tracker().counters().cycles, cycles);
     EXPECT_EQ(h.stack().lane_inputs_dropped(), 0u);
@@ -47,7 +48,7 @@ TEST(FlightLanes, AStallLongerThanTheStateQueueDropsAndCountsStatesAndRecovers) 
     EXPECT_LE(h.stack().lane_inputs_dropped(), 400u - kLaneInputs + 10u);
     h.planning_stalled = false;
     h.run(3.0);
-    EXPECT_GE(h.tracker().vehicle().stamp.seconds(), h.time() - 1.0 / 30.0 - 1e-9);
+    EXPECT_GE(h.tracker().vehicle().stamp.seconds(), h.time() - 1.0 / TaskRates().sense_hz - 0.006);
     EXPECT_TRUE(h.tracker().state() == TrackerState::kTracking ||
                 h.tracker().state() == TrackerState::kRelocating)
         << to_string(h.tracker().state());

@@ -54,7 +54,8 @@ TEST(TrackerSafety, StitchesAreContinuousWhileTrackingAndSwitchingStates) {
     EXPECT_EQ(h.tracker().state(), TrackerState::kHold);
     h.detections_on = true;
     expect_continuous_setpoints(h, 2.0);
-    EXPECT_GT(h.tracker().counters().plans_committed, 150u);
+    // Over 21.5 s of cycles at the board's plan rate (150 at 20 Hz).
+    EXPECT_GT(h.tracker().counters().plans_committed, 15u * TaskRates().plan_hz / 2u);
 }
 
 TEST(CommittedTrajectory, NewPlanStartsFromTheFlownStateAtTheStitch) {

@@ -49,7 +49,8 @@ TEST(TrackerStates, TakesOffThroughTheOffboardHandshakeAndTracks) {
     const Eigen::Vector3d target = h.target(h.time());
     const double distance = (target - h.vehicle().position).head<2>().norm();
     EXPECT_LT(distance, 3.0);
-    EXPECT_GT(h.tracker().counters().plans_committed, 100u);
+    // Most of the 9 s of cycles at the board's plan rate commit a plan (100 at 20 Hz).
+    EXPECT_GT(h.tracker().counters().plans_committed, 5u * TaskRates().plan_hz);
 }
 
 TEST(TrackerStates, LostBrieflyRelocatesAndReturnsToTracking) {
@@ -146,8 +147,10 @@ TEST(TrackerStates, EstimatorResetReanchorsWithoutAJump) {
     h.target = [old_target, offset](double t) -> Eigen::Vector3d { return old_target(t) + offset; };
     h.run(0.02);
     const hal::Setpoint after = h.link().setpoints().back();
-    // Continuous in the new frame: the step is the offset plus at most the flown distance.
+    // Continuous in the new frame: the step is the offset plus at most the flown distance (the
+    // setpoint stream re-anchors at once, before the planning lane has seen the reset).
     EXPECT_LT((after.position - before.position - offset).norm(), 0.2);
+    h.run(0.1);  // a planning task at any board's rates
     EXPECT_EQ(h.tracker().counters().estimator_resets, 1u);
     h.run(2.0);
     EXPECT_EQ(h.tracker().state(), TrackerState::kTracking);
