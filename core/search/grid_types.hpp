@@ -7,6 +7,7 @@
 
 #include "base/static_vector.hpp"
 #include "map/occupancy_query.hpp"
+#include "search/search_types.hpp"
 
 namespace kestrel::search {
 
@@ -33,9 +34,7 @@ struct GridCounters {
 // start point is a free cell. The path is `from`, the cells in between, the goal cell and, if
 // it differs from it and is free, `to` itself (within 1.5 cell diagonals of the goal cell).
 // `expansion_limit` lowers the configured expansion budget for one call (several searches
-// sharing one budget); kGridNoLimit keeps it.
-inline constexpr std::uint32_t kGridNoLimit = 0xFFFFFFFFu;
-
+// sharing one budget); kNoExpansionLimit keeps it.
 class GridPathPlanner {
   public:
     virtual GridStatus find_path(const map::OccupancyQuery& map, const Eigen::Vector3d& from,
@@ -44,7 +43,7 @@ class GridPathPlanner {
     GridStatus find_path(const map::OccupancyQuery& map, const Eigen::Vector3d& from,
                          const Eigen::Vector3d& to, IVector<Eigen::Vector3d>& path,
                          GridCounters& counters) {
-        return find_path(map, from, to, path, counters, kGridNoLimit);
+        return find_path(map, from, to, path, counters, kNoExpansionLimit);
     }
 
   protected:

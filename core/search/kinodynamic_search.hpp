@@ -54,7 +54,7 @@ class KinodynamicSearch {
     // one planning cycle share one budget).
     SearchStatus plan(const map::OccupancyQuery& map, const KinoState& start,
                       const TargetFuture& target, SearchResult& result,
-                      std::uint32_t expansion_limit = 0xFFFFFFFFu);
+                      std::uint32_t expansion_limit = kNoExpansionLimit);
 
   private:
     SearchStatus finish(SearchStatus status, std::uint32_t node, const Segment* analytic,

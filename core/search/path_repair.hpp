@@ -37,6 +37,6 @@ struct RepairCounters {
 RepairStatus repair_path(const map::OccupancyQuery& map, const corridor::PathCurve& predicted,
                          GridPathPlanner& planner, IVector<Eigen::Vector3d>& scratch,
                          IVector<Eigen::Vector3d>& out, RepairCounters& counters,
-                         std::uint32_t expansion_budget = kGridNoLimit);
+                         std::uint32_t expansion_budget = kNoExpansionLimit);
 
 }  // namespace kestrel::search

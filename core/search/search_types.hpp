@@ -11,6 +11,10 @@
 
 namespace kestrel::search {
 
+// An expansion limit that leaves a search's configured budget as it is (the searches of one
+// planning cycle pass what is left of a shared budget instead).
+inline constexpr std::uint32_t kNoExpansionLimit = 0xFFFFFFFFu;
+
 enum class SearchStatus : std::uint8_t {
     kReachedGoal,      // complete: a node came within the goal radius or an OBVP reached x_g
     kReachedHorizon,   // complete: a node S_t deep was popped

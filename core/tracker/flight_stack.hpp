@@ -129,8 +129,7 @@ class FlightStack {
         generator_.configure(config);
         table_ = flight_task_table(
             rates, {&link_task_, &setpoint_task_, &plan_task_, &sense_task_, &health_task_});
-        return scheduler_.configure(table_.data(), table_.size(), rates.link_hz,
-                                    flight_lane_budgets(rates));
+        return scheduler_.configure(table_.data(), table_.size(), rates.link_hz, lanes);
     }
 
     // One tick of both lanes at the clock's time, in one thread. What was given to tracker()

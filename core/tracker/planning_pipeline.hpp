@@ -52,7 +52,6 @@ class PlanningPipeline {
         evaluations_left_ = config_->backend.max_call_evaluations;
     }
     std::uint32_t search_expansions_left() const { return search_left_; }
-    std::uint32_t grid_expansions_left() const { return grid_left_; }
     int backend_evaluations_left() const { return evaluations_left_; }
     // Enough left for another tracking plan: a search and a back-end run worth the name.
     bool tracking_budget_left() const {

@@ -18,6 +18,23 @@
 
 namespace kestrel::tracker {
 
+// The target counts as seen: a detection no older than `relocate_timeout_s` and a prediction.
+// The one test of both lanes (the tracker's states, the setpoint stream's yaw).
+inline bool target_seen(bool have_detection, const predict::TargetPrediction& prediction,
+                        Timestamp last_detection, Timestamp now, double relocate_timeout_s) {
+    return have_detection && prediction.has_value() &&
+           (now - last_detection).seconds() <= relocate_timeout_s;
+}
+
+// How far an estimator reset moved the frame: the new position against where the last state
+// before it said the vehicle would be. Both lanes re-anchor by it.
+inline Eigen::Vector3d estimator_jump(const hal::VehicleState& before,
+                                      const hal::VehicleState& after) {
+    const double dt = (after.stamp - before.stamp).seconds();
+    const Eigen::Vector3d expected = before.position + before.velocity * dt;
+    return after.position - expected;
+}
+
 // What the heading follows (see wanted_yaw()).
 struct YawInputs {
     TrackerState state = TrackerState::kIdle;
@@ -26,10 +43,8 @@ struct YawInputs {
     Timestamp last_detection;
     Eigen::Vector3d last_seen = Eigen::Vector3d::Zero();
 
-    // The target counts as seen (as Tracker::target_ready).
     bool target_ready(Timestamp now, double relocate_timeout_s) const {
-        return have_detection && prediction.has_value() &&
-               (now - last_detection).seconds() <= relocate_timeout_s;
+        return target_seen(have_detection, prediction, last_detection, now, relocate_timeout_s);
     }
 };
 
@@ -76,10 +91,7 @@ class SetpointGenerator {
             yaw_.reset(heading_of(forward.x(), forward.y(), 0.0, 1.0e-6));
             have_vehicle_ = true;
         } else if (state.reset_counter != last_state_.reset_counter) {
-            // As Tracker::on_vehicle_state measures the jump.
-            const double dt = (state.stamp - last_state_.stamp).seconds();
-            const Eigen::Vector3d expected = last_state_.position + last_state_.velocity * dt;
-            reset_shift_[resets_ % kResetShifts] = state.position - expected;
+            reset_shift_[resets_ % kResetShifts] = estimator_jump(last_state_, state);
             ++resets_;
         } else if (state.stamp <= last_state_.stamp) {
             return;  // the tracker's pose history refuses it too

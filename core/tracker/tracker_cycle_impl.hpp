@@ -318,8 +318,8 @@ traj::KinematicState Tracker<Caps>::plan_start(Timestamp start) const {
 
 template <typename Caps>
 bool Tracker<Caps>::target_ready(Timestamp now) const {
-    return have_detection_ && current_prediction().has_value() &&
-           (now - last_detection_).seconds() <= config_.relocate_timeout_s;
+    return target_seen(have_detection_, current_prediction(), last_detection_, now,
+                       config_.relocate_timeout_s);
 }
 
 template <typename Caps>

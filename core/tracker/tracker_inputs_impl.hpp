@@ -33,9 +33,7 @@ void Tracker<Caps>::on_vehicle_state(const hal::VehicleState& state) {
     } else if (was_reset) {
         // The estimator moved its frame: re-anchor what Kestrel keeps in world coordinates by
         // the jump (the vehicle itself did not move), and drop what cannot be moved exactly.
-        const double dt = (state.stamp - vehicle_.stamp).seconds();
-        const Eigen::Vector3d expected = vehicle_.position + vehicle_.velocity * dt;
-        const Eigen::Vector3d delta = state.position - expected;
+        const Eigen::Vector3d delta = estimator_jump(vehicle_, state);
         committed_.shift(delta);
         hover_point_ += delta;
         takeoff_goal_ += delta;
