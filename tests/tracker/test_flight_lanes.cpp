@@ -3,6 +3,9 @@
 // on every vehicle state it missed, in order, when it runs again.
 #include <gtest/gtest.h>
 
+#include <functional>
+
+#include "alloc_guard.hpp"
 #include "tracker_harness.hpp"
 
 namespace kestrel::tracker::test {
@@ -16,11 +19,16 @@ TEST(FlightLanes, SetpointsKeepFlowingFromTheLastPlanWhileThePlanningLaneStalls)
     hal::Setpoint last = h.link().setpoints().back();
     h.planning_stalled = true;
     double largest_step = 0.0;
-    h.run(0.3, [&]() {
+    const std::function<void()> each_tick = [&]() {
         const hal::Setpoint& s = h.link().setpoints().back();
         largest_step = std::max(largest_step, (s.position - last.position).norm());
         last = s;
-    });
+    };
+    {
+        // The control lane on its own, as its thread runs it, allocates nothing.
+        kestrel::test::NoHeapScope guard("control lane");
+        h.run(0.3, each_tick);
+    }
     EXPECT_EQ(h.tracker().counters().cycles, cycles) << "no plan ran";
     EXPECT_EQ(h.link().setpoints_sent() - setpoints, 15u) << "50 Hz for 0.3 s";
     // Along the committed trajectory: at most v_max x one setpoint period per step.
