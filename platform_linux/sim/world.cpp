@@ -112,10 +112,23 @@ int World::bucket_y(double y) const {
     return static_cast<int>(std::clamp(i, 0.0, static_cast<double>(buckets_y_ - 1)));
 }
 
+namespace {
+constexpr double kMaxBucketsPerAxis = 4096.0;
+}  // namespace
+
 void World::build_buckets() {
     const Eigen::Vector3d size = config_.bounds_max - config_.bounds_min;
-    buckets_x_ = std::max(1, static_cast<int>(std::ceil(size.x() / config_.bucket_size)));
-    buckets_y_ = std::max(1, static_cast<int>(std::ceil(size.y() / config_.bucket_size)));
+    // At most kMaxBucketsPerAxis per axis (absurd bounds, a fuzzed scenario, must not overflow
+    // the cast or the memory): points beyond the last bucket clamp into it, so queries stay
+    // correct, only slower there.
+    const auto buckets_along = [&](double extent) {
+        const double n = std::ceil(extent / config_.bucket_size);
+        return n >= 1.0 && n <= kMaxBucketsPerAxis ? static_cast<int>(n)
+               : n > kMaxBucketsPerAxis            ? static_cast<int>(kMaxBucketsPerAxis)
+                                                   : 1;
+    };
+    buckets_x_ = buckets_along(size.x());
+    buckets_y_ = buckets_along(size.y());
     const std::size_t count = static_cast<std::size_t>(buckets_x_) * buckets_y_;
     std::vector<std::vector<std::uint32_t>> lists(count);
     for (std::size_t k = 0; k < obstacles_.size(); ++k) {
