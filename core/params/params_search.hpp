@@ -19,6 +19,8 @@
     X(double, search_horizon_s, 1.5, 0.1, 10.0, "S_t: search horizon; a node this deep ends it")  \
     X(double, search_goal_blend, 0.5, 0.0, 1.0, "phi: x_g = (1-phi) x_tc + phi x_tp(tau)")        \
     X(double, search_heuristic_weight, 10.0, 0.0, 1.0e4, "lambda_heu on the OBVP distance D")     \
+    X(double, search_goal_motion, 0.0, 0.0, 1.0,                                                  \
+      "share of the goal's velocity D lets it keep while the vehicle gets there (0: frozen)")     \
     X(double, search_goal_radius_m, 0.5, 0.01, 10.0, "a node this near x_g reaches the goal")     \
     X(double, search_voxel_m, 0.1, 0.01, 1.0, "state-merging voxel of the visited hash, m")       \
     X(double, search_velocity_bin_mps, 0.0, 0.0, 10.0,                                            \

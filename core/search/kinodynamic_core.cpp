@@ -52,7 +52,12 @@ bool SearchCore::begin(const map::OccupancyQuery& map, const TargetFuture& targe
 double SearchCore::heuristic(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
                              std::size_t ticks) const {
     const KinoState& g = goals_[ticks];
-    const double distance = obvp_min_cost(p, v, g.position, g.velocity, config_.time_weight).cost;
+    // D in a frame moving with a share of the goal's velocity (the goal keeps it while the
+    // vehicle gets there). Frozen (0, the paper), a goal that runs away from a nearby vehicle
+    // is best met at its speed after a run-up away from it; moving, by flying after it.
+    const Eigen::Vector3d frame = config_.goal_motion * g.velocity;
+    const double distance =
+        obvp_min_cost(p, v - frame, g.position, g.velocity - frame, config_.time_weight).cost;
     const double remaining = config_.horizon_s - tick_ * static_cast<double>(ticks);
     return config_.heuristic_weight * distance +
            config_.horizon_weight * (remaining > 0.0 ? remaining : 0.0);

@@ -19,6 +19,7 @@ SearchConfig SearchConfig::from_params(const Params& params) {
     c.horizon_s = params.search_horizon_s;
     c.goal_blend = params.search_goal_blend;
     c.heuristic_weight = params.search_heuristic_weight;
+    c.goal_motion = params.search_goal_motion;
     c.goal_radius_m = params.search_goal_radius_m;
     c.voxel_m = params.search_voxel_m;
     c.velocity_bin_mps = params.search_velocity_bin_mps;
@@ -40,9 +41,10 @@ Status SearchConfig::validate() const {
               input_levels >= 1 && input_levels <= 4 && duration_steps >= 1 &&
               duration_steps <= 8 && positive(max_duration_s) && positive(time_weight) &&
               non_negative(horizon_weight) && positive(horizon_s) && goal_blend >= 0.0 &&
-              goal_blend <= 1.0 && non_negative(heuristic_weight) && positive(goal_radius_m) &&
-              positive(voxel_m) && non_negative(velocity_bin_mps) && max_expansions >= 1 &&
-              positive(check_step_m) && positive(analytic_max_s) && non_negative(escape_radius_m);
+              goal_blend <= 1.0 && non_negative(heuristic_weight) && goal_motion >= 0.0 &&
+              goal_motion <= 1.0 && positive(goal_radius_m) && positive(voxel_m) &&
+              non_negative(velocity_bin_mps) && max_expansions >= 1 && positive(check_step_m) &&
+              positive(analytic_max_s) && non_negative(escape_radius_m);
     if (!ok) return Status::kInvalidArgument;
     // Nodes deeper than S_t are never expanded, so a path has at most S_t / tick + n_t
     // primitives, plus one analytic segment.

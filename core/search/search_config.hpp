@@ -19,6 +19,7 @@ struct SearchConfig {
     double horizon_s = 1.5;          // S_t
     double goal_blend = 0.5;         // phi
     double heuristic_weight = 10.0;  // lambda_heu (no tie-breaker factor: ties go by index)
+    double goal_motion = 0.0;        // share of the goal's velocity it keeps in D (0: the paper)
     double goal_radius_m = 0.5;
     double voxel_m = 0.1;
     double velocity_bin_mps = 0.0;

@@ -60,6 +60,7 @@ TEST(SearchConfig, DefaultsEqualTheSchemaAndValidate) {
     EXPECT_EQ(a.horizon_s, b.horizon_s);
     EXPECT_EQ(a.goal_blend, b.goal_blend);
     EXPECT_EQ(a.heuristic_weight, b.heuristic_weight);
+    EXPECT_EQ(a.goal_motion, b.goal_motion);
     EXPECT_EQ(a.goal_radius_m, b.goal_radius_m);
     EXPECT_EQ(a.voxel_m, b.voxel_m);
     EXPECT_EQ(a.velocity_bin_mps, b.velocity_bin_mps);
@@ -94,6 +95,38 @@ TEST(KinodynamicSearch, OpenSpaceReachesTheGoalByAnalyticExpansion) {
     EXPECT_LT((result->end_state.position - Eigen::Vector3d(3, 0, 1)).norm(), 1e-9);
     EXPECT_LT((result->end_state.velocity - Eigen::Vector3d(1, 0, 0)).norm(), 1e-9);
     EXPECT_TRUE(test::check_path(world, result->path, search->config()).ok());
+}
+
+// A goal at the vehicle that runs away at 3 m/s. Frozen where it is (the paper's D), it is
+// best met at its speed after a run-up away from it; moving with its velocity, by flying after
+// it. So the heuristic ranks a step backwards first with goal_motion 0, a step after the goal
+// with goal_motion 1, and in between the more of the goal's motion it keeps, the more it
+// favours following.
+TEST(KinodynamicSearch, GoalMotionRanksFlyingAfterARunawayGoalFirst) {
+    const sim::World world = test::empty_world();
+    const ConstantVelocityTarget runaway(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(3, 0, 0));
+    const Eigen::Vector3d p(0, 0, 1);
+    double previous_preference = -1e9;
+    for (const double motion : {0.0, 0.3, 0.6, 1.0}) {
+        SearchConfig config;
+        config.goal_motion = motion;
+        detail::SearchCore core;
+        ASSERT_EQ(core.configure(config), Status::kOk);
+        ASSERT_TRUE(core.begin(world, runaway));
+        const double h_after = core.heuristic(p, Eigen::Vector3d(1, 0, 0), 0);
+        const double h_away = core.heuristic(p, Eigen::Vector3d(-1, 0, 0), 0);
+        if (motion == 0.0) {
+            EXPECT_LT(h_away, h_after);
+        }
+        if (motion == 1.0) {
+            EXPECT_LT(h_after, h_away);
+        }
+        EXPECT_GT(h_away - h_after, previous_preference) << motion;
+        previous_preference = h_away - h_after;
+    }
+    SearchConfig bad;
+    bad.goal_motion = 1.5;
+    EXPECT_EQ(bad.validate(), Status::kInvalidArgument);
 }
 
 TEST(KinodynamicSearch, WallForcesSearchAndPathsStayFree) {
