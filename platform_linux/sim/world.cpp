@@ -123,9 +123,8 @@ void World::build_buckets() {
     // correct, only slower there.
     const auto buckets_along = [&](double extent) {
         const double n = std::ceil(extent / config_.bucket_size);
-        return n >= 1.0 && n <= kMaxBucketsPerAxis ? static_cast<int>(n)
-               : n > kMaxBucketsPerAxis            ? static_cast<int>(kMaxBucketsPerAxis)
-                                                   : 1;
+        if (!(n >= 1.0)) return 1;  // also NaN
+        return static_cast<int>(std::min(n, kMaxBucketsPerAxis));
     };
     buckets_x_ = buckets_along(size.x());
     buckets_y_ = buckets_along(size.y());
