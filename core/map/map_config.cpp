@@ -51,6 +51,7 @@ MapConfig MapConfig::from_params(const Params& params) {
     c.unknown_policy = static_cast<UnknownPolicy>(params.map_unknown_policy);
     c.unknown_near_radius = params.map_unknown_near_radius;
     c.unknown_inflation_radius = params.map_unknown_inflation_radius;
+    c.guard_hit_neighbours = params.map_guard_hit_neighbours;
     c.clear_footprint = params.map_clear_footprint;
     c.footprint_radius = params.map_footprint_radius;
     return c;

@@ -171,7 +171,9 @@ class RollingMap final : public OccupancyQuery {
                       Eigen::Isometry3d& sensor_to_world);
     void begin_frame(const Eigen::Vector3d& sensor_origin);
     void add_reading(const Eigen::Vector3d& endpoint, bool hit, IntegrationReport& report);
+    CellIndex ray_end_cell(std::uint32_t ray) const;  // a rays_ entry's endpoint cell
     void cast_rays(IntegrationReport& report);
+    void guard_neighbours(const CellIndex& e, std::uint8_t hit_code, std::uint8_t guard_code);
     void end_frame(Timestamp stamp, const Eigen::Vector3d& body_position,
                    IntegrationReport& report);
 
@@ -196,7 +198,7 @@ class RollingMap final : public OccupancyQuery {
     std::size_t ray_budget_ = MaxRays;
     CellIndex sensor_cell_;
     Eigen::Vector3d sensor_origin_ = Eigen::Vector3d::Zero();
-    std::uint8_t frame_tag_ = 0;  // stamps: 2 * tag (hit), 2 * tag + 1 (miss)
+    std::uint8_t frame_tag_ = 0;  // stamps: 3 * tag (hit), 3 * tag + 1 (miss), + 2 (guarded)
 
     InflationKernel kernel_;
     InflationKernel unknown_kernel_;  // by columns: what a near unknown voxel blocks

@@ -59,7 +59,7 @@ void RollingMap<N, Z, R>::begin_frame(const Eigen::Vector3d& sensor_origin) {
     sensor_cell_ = grid_.cell_of(sensor_origin);
     ray_count_ = 0;
     ++frame_tag_;
-    if (frame_tag_ > 127) {  // stamps 2..255 are used up: start again from clean stamps
+    if (frame_tag_ > 84) {  // stamps 3..254 are used up: start again from clean stamps
         for (VoxelCell& cell : voxels_) cell.stamp = 0;
         frame_tag_ = 1;
     }
@@ -92,20 +92,25 @@ void RollingMap<N, Z, R>::add_reading(const Eigen::Vector3d& endpoint, bool hit,
 }
 
 template <std::size_t N, std::size_t Z, std::size_t R>
+CellIndex RollingMap<N, Z, R>::ray_end_cell(std::uint32_t ray) const {
+    const std::uint32_t index = ray & ~rolling_map_detail::kRayHitFlag;
+    const auto w = static_cast<std::uint32_t>(kMergeWidth);
+    return CellIndex{sensor_cell_.x + static_cast<std::int32_t>(index % w) - kMaxRangeCells,
+                     sensor_cell_.y + static_cast<std::int32_t>((index / w) % w) - kMaxRangeCells,
+                     sensor_cell_.z + static_cast<std::int32_t>(index / (w * w)) - kMaxRangeCells};
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
 void RollingMap<N, Z, R>::cast_rays(IntegrationReport& report) {
-    const auto hit_code = static_cast<std::uint8_t>(2 * frame_tag_);
-    const auto miss_code = static_cast<std::uint8_t>(2 * frame_tag_ + 1);
-    const auto end_cell = [&](std::uint32_t ray) {
-        const std::uint32_t index = ray & ~rolling_map_detail::kRayHitFlag;
-        const auto w = static_cast<std::uint32_t>(kMergeWidth);
-        return CellIndex{
-            sensor_cell_.x + static_cast<std::int32_t>(index % w) - kMaxRangeCells,
-            sensor_cell_.y + static_cast<std::int32_t>((index / w) % w) - kMaxRangeCells,
-            sensor_cell_.z + static_cast<std::int32_t>(index / (w * w)) - kMaxRangeCells};
-    };
+    const auto hit_code = static_cast<std::uint8_t>(3 * frame_tag_);
+    const auto miss_code = static_cast<std::uint8_t>(3 * frame_tag_ + 1);
+    const auto guard_code = static_cast<std::uint8_t>(3 * frame_tag_ + 2);
+    const bool guard = config_.guard_hit_neighbours;
     for (std::size_t i = 0; i < ray_count_; ++i) {
         if ((rays_[i] & rolling_map_detail::kRayHitFlag) == 0) continue;
-        const CellIndex e = end_cell(rays_[i]);
+        const CellIndex e = ray_end_cell(rays_[i]);
+        // Before the hit: a guard stamp never hides a later hit (only hit stamps do).
+        if (guard) guard_neighbours(e, hit_code, guard_code);
         if (!in_window(e)) continue;
         const std::size_t v = voxel_index(e);
         if (voxels_[v].stamp == hit_code) continue;
@@ -120,11 +125,11 @@ void RollingMap<N, Z, R>::cast_rays(IntegrationReport& report) {
     const bool sensor_inside = in_window(sensor_cell_);
     for (std::size_t i = 0; i < ray_count_; ++i) {
         const bool hit = (rays_[i] & rolling_map_detail::kRayHitFlag) != 0;
-        const CellIndex e = end_cell(rays_[i]);
+        const CellIndex e = ray_end_cell(rays_[i]);
         const auto clear = [&](const CellIndex& c) {
             const std::size_t v = voxel_index(c);
             const std::uint8_t s = voxels_[v].stamp;
-            if (s == hit_code || s == miss_code) return;
+            if (s == hit_code || s == miss_code || s == guard_code) return;
             voxels_[v].stamp = miss_code;
             const std::int8_t old = voxels_[v].log_odds;
             const std::int8_t updated = table_.update(old, table_.miss);
@@ -153,6 +158,32 @@ void RollingMap<N, Z, R>::cast_rays(IntegrationReport& report) {
     }
     report.rays_cast = static_cast<std::uint32_t>(ray_count_);
     ray_count_ = 0;
+}
+
+// A voxel beside a hit voxel usually straddles the same surface. A ray that passes by the
+// surface (a silhouette's edge, seen at a grazing angle) crosses such a voxel's free part, and
+// its miss would erode the obstacle's flank, the very side a vehicle flying past it comes
+// nearest to. So those voxels get no miss in a frame that hit their neighbour. Every hit
+// endpoint counts, in the window or not, so a voxel's updates do not depend on where the window
+// is. Free space lost this way lies within the inflation radius of the hit anyway.
+template <std::size_t N, std::size_t Z, std::size_t R>
+void RollingMap<N, Z, R>::guard_neighbours(const CellIndex& e, std::uint8_t hit_code,
+                                           std::uint8_t guard_code) {
+    // By columns: the three levels of a column are adjacent in memory.
+    const std::int32_t z0 = std::max<std::int32_t>(e.z - 1, 0);
+    const std::int32_t z1 = std::min<std::int32_t>(e.z + 1, levels_ - 1);
+    if (z0 > z1) return;
+    for (std::int32_t y = e.y - 1; y <= e.y + 1; ++y) {
+        if (static_cast<std::uint32_t>(y - origin_y_) >= N) continue;
+        for (std::int32_t x = e.x - 1; x <= e.x + 1; ++x) {
+            if (static_cast<std::uint32_t>(x - origin_x_) >= N) continue;
+            VoxelCell* column = voxels_.data() + column_index(x, y) * Z;
+            for (std::int32_t z = z0; z <= z1; ++z) {
+                std::uint8_t& stamp = column[z].stamp;
+                if (stamp != hit_code) stamp = guard_code;
+            }
+        }
+    }
 }
 
 template <std::size_t N, std::size_t Z, std::size_t R>

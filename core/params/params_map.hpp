@@ -29,6 +29,8 @@
       "policy 2: unknown within this distance of the vehicle is not free, m")                     \
     X(double, map_unknown_inflation_radius, 0.0, 0.0, 1.0,                                        \
       "policy 2: near unknown voxels also block cells within this distance, m")                   \
+    X(bool, map_guard_hit_neighbours, false, 0, 1,                                                \
+      "no miss this frame for the 26 neighbours of a voxel hit this frame")                       \
     X(bool, map_clear_footprint, true, 0, 1,                                                      \
       "unknown voxels inside the vehicle's body become free at each frame")                       \
     X(double, map_footprint_radius, 0.2, 0.0, 1.0,                                                \

@@ -224,11 +224,43 @@ TEST(MapIntegrate, RayBudgetIsAReportedOutcome) {
     EXPECT_EQ(map->rejects().get(MapReject::kRayOverBudget), 40u);
 }
 
+TEST(MapIntegrate, AGuardedVoxelBesideAHitIsNotErodedByARayPassingThroughIt) {
+    // Sensor at kStart looking along +x: one reading hits the voxel 2 m ahead; another, aimed
+    // just past it, ends 1 m further on, passing through the hit voxel's neighbour below. That
+    // neighbour straddles the same surface when the surface is seen edge-on.
+    const Eigen::Vector3d hit = kStart + Eigen::Vector3d(2.0, 0.0, 0.0);
+    const Eigen::Vector3d passing = kStart + Eigen::Vector3d(3.0, 0.0, -0.16);
+    const Eigen::Vector3d beside = kStart + Eigen::Vector3d(2.0, 0.0, -0.1);
+    for (const bool guard : {false, true}) {
+        MapConfig c = test_config();
+        c.guard_hit_neighbours = guard;
+        auto map = test::make_map<SmallMap>(c, kStart);
+        const LogOddsTable& t = map->log_odds_table();
+        const CellIndex b = map->grid().cell_of(beside);
+        ASSERT_EQ(b.z + 1, map->grid().cell_of(hit).z);
+        bool crossed = false;  // the passing ray does run through the neighbour
+        traverse_segment(map->grid(), kStart, map->grid().center_of(map->grid().cell_of(passing)),
+                         [&](const CellIndex& cell) {
+                             crossed = crossed || cell == b;
+                             return true;
+                         });
+        ASSERT_TRUE(crossed);
+        (void)map->integrate(cloud({hit - kStart, passing - kStart}, 1.0));
+        EXPECT_EQ(map->cell_log_odds(map->grid().cell_of(hit)), t.hit);
+        EXPECT_EQ(map->cell_log_odds(b), guard ? LogOddsTable::kUnknown : t.miss) << guard;
+        // Farther along the passing ray, away from the hit, misses apply as before.
+        EXPECT_EQ(map->cell_log_odds(map->grid().cell_of(kStart + Eigen::Vector3d(1.0, 0, -0.07))),
+                  t.miss);
+    }
+}
+
 // Reference integrator: one frame = distinct hit voxels get one hit; voxels on the rays to each
-// distinct endpoint voxel get one miss unless hit this frame.
-TEST(MapIntegrate, RandomCloudsMatchAReferenceIntegrator) {
+// distinct endpoint voxel get one miss unless hit this frame (or, guarded, next to a voxel hit
+// this frame).
+void expect_random_clouds_match_a_reference_integrator(bool guard) {
     MapConfig c = test_config();
     c.max_range = 2.5;
+    c.guard_hit_neighbours = guard;
     auto map = test::make_map<SmallMap>(c, kStart);
     const LogOddsTable& t = map->log_odds_table();
     const GridGeometry& g = map->grid();
@@ -267,8 +299,15 @@ TEST(MapIntegrate, RandomCloudsMatchAReferenceIntegrator) {
             auto it = reference.try_emplace(key, LogOddsTable::kUnknown).first;
             it->second = t.update(it->second, t.hit);
         }
+        std::map<Key, bool> guarded;
+        for (const auto& [key, unused] : hits)
+            for (int dz = -1; dz <= 1; ++dz)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx)
+                        guarded[{std::get<0>(key) + dx, std::get<1>(key) + dy,
+                                 std::get<2>(key) + dz}] = true;
         for (const auto& [key, unused] : misses) {
-            if (hits.count(key)) continue;
+            if (hits.count(key) || (guard && guarded.count(key))) continue;
             auto it = reference.try_emplace(key, LogOddsTable::kUnknown).first;
             it->second = t.update(it->second, t.miss);
         }
@@ -285,6 +324,14 @@ TEST(MapIntegrate, RandomCloudsMatchAReferenceIntegrator) {
     std::size_t known = 0;
     for (std::int8_t v : snapshot(*map)) known += v != LogOddsTable::kUnknown;
     EXPECT_EQ(known, static_cast<std::size_t>(compared));
+}
+
+TEST(MapIntegrate, RandomCloudsMatchAReferenceIntegrator) {
+    expect_random_clouds_match_a_reference_integrator(false);
+}
+
+TEST(MapIntegrate, RandomCloudsMatchAReferenceIntegratorWithHitNeighboursGuarded) {
+    expect_random_clouds_match_a_reference_integrator(true);
 }
 
 TEST(TargetMask, ProjectsTheBoxAndGatesByDepth) {

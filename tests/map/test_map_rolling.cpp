@@ -63,10 +63,12 @@ void expect_inflation_consistent(const Map& map, int size) {
     EXPECT_EQ(mismatches, 0);
 }
 
-TEST(MapRolling, VoxelsThatStayedInsideEqualThoseOfAMapThatNeverMoved) {
+void expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(bool guard) {
     const Eigen::Vector3d start(0.02, 0.03, 1.0);
-    auto moving = test::make_map<MovingMap>(base_config(), start);
-    auto fixed = test::make_map<StaticMap>(base_config(), start);
+    MapConfig config = base_config();
+    config.guard_hit_neighbours = guard;
+    auto moving = test::make_map<MovingMap>(config, start);
+    auto fixed = test::make_map<StaticMap>(config, start);
     Rng rng(11);
     std::vector<Eigen::Vector3d> world;
     for (int i = 0; i < 3000; ++i)
@@ -114,6 +116,15 @@ TEST(MapRolling, VoxelsThatStayedInsideEqualThoseOfAMapThatNeverMoved) {
     EXPECT_GT(occupied, 100);
     EXPECT_GT(compared, 20000);
     expect_inflation_consistent(*moving, 64);
+}
+
+TEST(MapRolling, VoxelsThatStayedInsideEqualThoseOfAMapThatNeverMoved) {
+    expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(false);
+}
+
+// Guarding uses every hit endpoint, in the window or not, so it keeps the equivalence.
+TEST(MapRolling, WithHitNeighboursGuardedVoxelsThatStayedInsideEqualThoseOfAMapThatNeverMoved) {
+    expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(true);
 }
 
 TEST(MapRolling, VoxelsThatScrollOutAreCleared) {
