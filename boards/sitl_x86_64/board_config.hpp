@@ -38,8 +38,8 @@ inline constexpr std::uint32_t kHealthHz = 10;
 // Measured times are compared against these for overrun counts, and scripts/wcet.sh checks the
 // worst cases against them.
 inline constexpr std::uint32_t kLinkBudgetUs = 300;
-inline constexpr std::uint32_t kSenseBudgetUs = 17000;
-inline constexpr std::uint32_t kPlanBudgetUs = 33000;
+inline constexpr std::uint32_t kSenseBudgetUs = 17500;
+inline constexpr std::uint32_t kPlanBudgetUs = 32500;
 inline constexpr std::uint32_t kSetpointBudgetUs = 100;
 inline constexpr std::uint32_t kHealthBudgetUs = 200;
 

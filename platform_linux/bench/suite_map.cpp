@@ -1,5 +1,6 @@
-// The `map` suite: a 640 x 480 depth camera (the paper's simulated intrinsics), pixel skip 2,
-// flying forward at 0.1 m per frame through a cluttered scene (ground, pillars, boxes, a wall),
+// The `map` suite: a 640 x 480 depth camera (the paper's simulated intrinsics) with the map
+// parameters of this build's board file (pixel skip, sensor model, guard), flying forward at
+// 0.1 m per frame through a cluttered scene (ground, pillars, boxes, a wall),
 // integrated into the rolling map with each board's capacities. Wall-clock times are host
 // times; rays cast and voxels touched are the machine-independent work counters.
 #include "suite_map.hpp"
@@ -17,6 +18,7 @@
 #include "bench_stats.hpp"
 #include "board_config.hpp"
 #include "map/rolling_map.hpp"
+#include "platform_linux/common/params_file.hpp"
 
 namespace kestrel::bench {
 
@@ -123,11 +125,10 @@ struct BoardRow {
 };
 
 template <typename Map>
-nlohmann::json run_board(const BoardRow& b, const char* scene, const Frames& frames, int repeats,
-                         std::ostream& text) {
+nlohmann::json run_board(const BoardRow& b, const map::MapConfig& config, const char* scene,
+                         const Frames& frames, int repeats, std::ostream& text) {
     auto map_ptr = std::make_unique<Map>();  // allocated once, as on the vehicle
     Map& m = *map_ptr;
-    const map::MapConfig config;  // the defaults; the ray budget is the board's capacity
     std::vector<double> integrate_ms, recenter_ms, box_us;
     std::vector<double> rays, voxels, steps, readings, readings_hit;
     std::uint64_t budget_frames = 0;
@@ -229,10 +230,20 @@ int run_map_suite(const SuiteArgs& args, nlohmann::json& rows) {
         {"jetson_orin_nx", 256, 32, 80000, BigMap::footprint_bytes(), false},
         {"rpi4", 128, 32, 20000, SmallMap::footprint_bytes(), true},
     };
+    Params params;
+    std::string error;
+    if (!platform::load_params_file(platform::board_params_path(), params, error)) {
+        text << "map: " << error << "\n";
+        return 1;
+    }
+    map::MapConfig config = map::MapConfig::from_params(params);
+    config.max_rays_per_frame = 0;  // each board's own capacity
     const int frame_count = quick ? 20 : 120;
     const int repeats = quick ? 1 : 3;
-    text << "map: " << kWidth << "x" << kHeight << " depth, pixel skip 2, range 0.2-4.5 m, "
-         << frame_count << " frames x " << repeats << " runs flying 0.1 m/frame (host times)\n";
+    text << "map: " << kWidth << "x" << kHeight << " depth, pixel skip " << config.pixel_skip
+         << ", range " << config.min_range << "-" << config.max_range << " m, hit neighbours "
+         << (config.guard_hit_neighbours ? "guarded" : "not guarded") << ", " << frame_count
+         << " frames x " << repeats << " runs flying 0.1 m/frame (host times)\n";
     const Frames outdoor = make_frames(frame_count, false);
     const Frames indoor = make_frames(frame_count, true);
     text << std::left << std::setw(16) << "board" << std::setw(8) << "scene" << std::right
@@ -256,8 +267,8 @@ int run_map_suite(const SuiteArgs& args, nlohmann::json& rows) {
             const char* scene = is_indoor ? "indoor" : "outdoor";
             const Frames& frames = is_indoor ? indoor : outdoor;
             nlohmann::json row = b.cells_xy == 256
-                                     ? run_board<BigMap>(b, scene, frames, repeats, text)
-                                     : run_board<SmallMap>(b, scene, frames, repeats, text);
+                                     ? run_board<BigMap>(b, config, scene, frames, repeats, text)
+                                     : run_board<SmallMap>(b, config, scene, frames, repeats, text);
             if (row.is_null()) return 1;
             rows.push_back(row);
         }
