@@ -47,7 +47,7 @@ struct MapConfig {
     UnknownPolicy unknown_policy = UnknownPolicy::kOccupiedNearVehicle;
     double unknown_near_radius = 1.0;
     double unknown_inflation_radius = 0.0;  // near unknown also blocks cells this close
-    bool guard_hit_neighbours = false;      // see RollingMap::cast_rays
+    bool guard_hit_neighbours = false;      // see RollingMap::guard_neighbours
     bool clear_footprint = true;
     double footprint_radius = 0.2;  // cleared around the body (capped at inflation_radius)
 

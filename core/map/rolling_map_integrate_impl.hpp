@@ -8,7 +8,8 @@
 //   1. readings -> endpoints: invalid (zero, NaN, Inf, nearer than min_range) and masked
 //      readings are dropped; a reading beyond max_range becomes a clear-only endpoint at
 //      max_range; endpoints falling in the same voxel (per kind) are merged into one ray.
-//   2. every hit voxel is updated once (stamped "hit this frame").
+//   2. every hit voxel is updated once (stamped "hit this frame"); with guard_hit_neighbours
+//      its 26 neighbours not hit are stamped "guarded" (see guard_neighbours).
 //   3. one DDA ray per merged endpoint, from the sensor origin to the endpoint voxel's centre:
 //      each traversed voxel not stamped this frame gets one miss (a hit ray's end voxel is not
 //      missed; a clear ray's end voxel is).
