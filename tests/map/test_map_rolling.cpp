@@ -63,10 +63,14 @@ void expect_inflation_consistent(const Map& map, int size) {
     EXPECT_EQ(mismatches, 0);
 }
 
-void expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(bool guard) {
+// `range` beyond half the moving window (3.2 m) puts hits outside it, beside voxels inside.
+void expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(bool guard,
+                                                                            double range) {
     const Eigen::Vector3d start(0.02, 0.03, 1.0);
     MapConfig config = base_config();
     config.guard_hit_neighbours = guard;
+    config.max_range = range;
+    config.max_rays_per_frame = 20000;  // the capacity: no frame is cut short
     auto moving = test::make_map<MovingMap>(config, start);
     auto fixed = test::make_map<StaticMap>(config, start);
     Rng rng(11);
@@ -84,7 +88,7 @@ void expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(bool
         lo.y = std::max(lo.y, o.y);
         hi.x = std::min(hi.x, o.x + 63);
         hi.y = std::min(hi.y, o.y + 63);
-        const auto points = observe(world, p, 2.5, rng);
+        const auto points = observe(world, p, range, rng);
         PointCloudFrame f;
         f.stamp = Timestamp::from_seconds(frame);
         f.points = points.data();
@@ -119,12 +123,13 @@ void expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(bool
 }
 
 TEST(MapRolling, VoxelsThatStayedInsideEqualThoseOfAMapThatNeverMoved) {
-    expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(false);
+    expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(false, 2.5);
 }
 
-// Guarding uses every hit endpoint, in the window or not, so it keeps the equivalence.
+// Guarding uses every hit endpoint, in the window or not, so it keeps the equivalence: hits
+// reach past the moving window's edge here, and guard voxels inside it.
 TEST(MapRolling, WithHitNeighboursGuardedVoxelsThatStayedInsideEqualThoseOfAMapThatNeverMoved) {
-    expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(true);
+    expect_voxels_that_stayed_inside_equal_those_of_a_map_that_never_moved(true, 3.5);
 }
 
 TEST(MapRolling, VoxelsThatScrollOutAreCleared) {
@@ -187,8 +192,8 @@ TEST(MapRolling, InflationEqualsARecomputationAfterRandomUpdates) {
     }
 }
 
+// With and without guarding hit neighbours (the boards guard).
 TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
-    auto map = test::make_map<MovingMap>(base_config(), Eigen::Vector3d(0, 0, 1));
     constexpr int kWidth = 64, kHeight = 48;
     const std::vector<Eigen::AlignedBox3d> world = {
         Eigen::AlignedBox3d(Eigen::Vector3d(3, -5, -1), Eigen::Vector3d(3.2, 5, 4)),
@@ -199,27 +204,33 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
         images.push_back(test::render_depth(world, test::camera_to_world(body),
                                             test::small_intrinsics(), kWidth, kHeight));
     }
-    int free_boxes = 0;
-    {
-        kestrel::test::NoHeapScope guard("rolling map steady state");
-        for (int i = 0; i < 10; ++i) {
-            const BodyPose body = test::pose_at(Eigen::Vector3d(0.1 * i, 0.03 * i, 1.0), 0.05 * i);
-            (void)map->recenter(body.position);
-            DepthFrame f = test::make_frame(images[static_cast<std::size_t>(i)], kWidth, kHeight,
-                                            body, 1.0 + i);
-            f.target.enabled = true;
-            f.target.center = Eigen::Vector3d(2.5, -1.0, 1.0);
-            (void)map->integrate(f);
-            for (int k = 0; k < 50; ++k) {
-                const Eigen::Vector3d c(0.1 * k - 2.0, 0.3, 1.0);
-                free_boxes +=
-                    map->is_box_free(Eigen::AlignedBox3d(c, c + Eigen::Vector3d::Constant(0.5)));
-                (void)map->is_segment_free(body.position, c);
-                (void)map->nearest_occupied_distance(c, 0.5);
+    for (const bool guard_hits : {false, true}) {
+        MapConfig config = base_config();
+        config.guard_hit_neighbours = guard_hits;
+        auto map = test::make_map<MovingMap>(config, Eigen::Vector3d(0, 0, 1));
+        int free_boxes = 0;
+        {
+            kestrel::test::NoHeapScope guard("rolling map steady state");
+            for (int i = 0; i < 10; ++i) {
+                const BodyPose body =
+                    test::pose_at(Eigen::Vector3d(0.1 * i, 0.03 * i, 1.0), 0.05 * i);
+                (void)map->recenter(body.position);
+                DepthFrame f = test::make_frame(images[static_cast<std::size_t>(i)], kWidth,
+                                                kHeight, body, 1.0 + i);
+                f.target.enabled = true;
+                f.target.center = Eigen::Vector3d(2.5, -1.0, 1.0);
+                (void)map->integrate(f);
+                for (int k = 0; k < 50; ++k) {
+                    const Eigen::Vector3d c(0.1 * k - 2.0, 0.3, 1.0);
+                    free_boxes += map->is_box_free(
+                        Eigen::AlignedBox3d(c, c + Eigen::Vector3d::Constant(0.5)));
+                    (void)map->is_segment_free(body.position, c);
+                    (void)map->nearest_occupied_distance(c, 0.5);
+                }
             }
         }
+        EXPECT_GT(free_boxes, 0) << guard_hits;
     }
-    EXPECT_GT(free_boxes, 0);
 }
 
 TEST(MapRolling, TheBoardsInstantiationWorks) {
