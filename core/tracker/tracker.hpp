@@ -44,6 +44,7 @@ struct TrackerCounters {
     std::uint64_t unverified_brakes = 0;  // brakes flown although not verified free
     std::uint64_t detections_used = 0;
     std::uint64_t depth_frames = 0;
+    std::uint64_t depth_frames_deferred = 0;  // taking off with no target to mask yet
     std::uint64_t estimator_resets = 0;
     std::uint64_t plans_failed_injected = 0;  // of plans_failed: forced by fault injection
     std::uint64_t transitions = 0;

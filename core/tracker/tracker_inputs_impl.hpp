@@ -102,11 +102,28 @@ map::IntegrationReport Tracker<Caps>::on_depth_frame(map::DepthFrame& frame) {
     }
     frame.body.position = pose.value().position;
     frame.body.orientation = pose.value().orientation;
+    // The person is masked out of the map wherever the prediction puts them, and before the
+    // predictor has a fit at the latest detection.
     const predict::TargetPrediction& prediction = current_prediction();
-    frame.target.enabled = prediction.has_value();
-    if (frame.target.enabled) {
+    const bool recently_seen =
+        have_detection_ && (frame.stamp - last_detection_).seconds() <= config_.relocate_timeout_s;
+    frame.target.enabled = prediction.has_value() || recently_seen;
+    if (prediction.has_value()) {
         const Timestamp t = prediction.clamp_time(frame.stamp);
         frame.target.center = prediction.position(t);
+    } else if (recently_seen) {
+        frame.target.center = last_seen_;
+    }
+    // On the ground and climbing, the target cameras may not see the person standing in front
+    // yet (they look up at them) while the depth camera sees their legs: unmasked, those would
+    // be mapped as an obstacle that stays where the person stood, hidden behind them (masked)
+    // while the vehicle follows, until it is too near to see. The take-off climbs inside the
+    // known-free bubble, so frames wait for the target or the end of the take-off.
+    if (state_ == TrackerState::kTakeoff && !frame.target.enabled) {
+        ++counters_.depth_frames_deferred;
+        map::IntegrationReport report;
+        report.status = Status::kNotReady;
+        return report;
     }
     map_.recenter(frame.body.position);
     ++counters_.depth_frames;

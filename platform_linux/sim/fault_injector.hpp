@@ -38,8 +38,9 @@ struct FaultActivity {
 struct FaultCounted {
     std::uint64_t detections_used = 0;
     std::vector<std::pair<std::string, std::uint64_t>>
-        detection_rejects;           // "tracker.*", "predictor.*"
-    std::uint64_t depth_frames = 0;  // handed to the map
+        detection_rejects;                    // "tracker.*", "predictor.*"
+    std::uint64_t depth_frames = 0;           // handed to the map
+    std::uint64_t depth_frames_deferred = 0;  // taking off with no target to mask yet
     std::vector<std::pair<std::string, std::uint64_t>> map_rejects;
     std::uint64_t link_losses = 0;          // link health going from connected to not
     std::uint64_t link_frames_dropped = 0;  // autopilot frames that did not arrive
@@ -113,6 +114,7 @@ void collect_kestrel_counts(const TrackerT& tracker, FaultCounted& out) {
     const auto& c = tracker.counters();
     out.detections_used = c.detections_used;
     out.depth_frames = c.depth_frames;
+    out.depth_frames_deferred = c.depth_frames_deferred;
     out.estimator_resets = c.estimator_resets;
     out.plans_failed = c.plans_failed;
     out.plans_failed_injected = c.plans_failed_injected;

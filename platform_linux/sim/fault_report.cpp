@@ -36,6 +36,7 @@ nlohmann::json fault_report_json(const FaultReport& r) {
              {{"detections_used", c.detections_used},
               {"detection_rejects", counts_json(c.detection_rejects)},
               {"depth_frames", c.depth_frames},
+              {"depth_frames_deferred", c.depth_frames_deferred},
               {"map_rejects", counts_json(c.map_rejects)},
               {"link_losses", c.link_losses},
               {"link_frames_dropped", c.link_frames_dropped},

@@ -88,7 +88,7 @@ TEST(FaultMission, DetectionDropoutKeepsTracking) {
     expect_safe_flight(r, 6.0);
     // About 60 % of the window's detections were lost, and the tracker never gave up.
     EXPECT_EQ(entered(r, TrackerState::kHold), nullptr);
-    EXPECT_EQ(entered(r, TrackerState::kEmergency), nullptr);
+    EXPECT_EQ(entered(r, TrackerState::kEmergency), nullptr) << transitions_text(r);
     EXPECT_GT(r.faults.counted.detections_used, 20u);
     EXPECT_GT(r.tracking_rate, 0.8);
 }
@@ -140,13 +140,13 @@ TEST(FaultMission, MissingDepthFramesNeverReachTheMap) {
     const MissionResult baseline = fly(clean);
     EXPECT_TRUE(baseline.faults.faults.empty());
     EXPECT_EQ(r.faults.counted.depth_frames + r.faults.faults[0].acted, baseline.depth_frames);
-    // Kestrel flies on with the map it has. When frames return, obstacles seen for the first
-    // time may cut the committed trajectory: then the safety net brakes (EMERGENCY), never
-    // during the gap, and the tracker plans again.
+    // Kestrel flies on with the map it has. The committed trajectory may be cut by unseen
+    // space coming within the near-unknown radius as the vehicle moves during the gap, or by
+    // obstacles seen for the first time when frames return: then the safety net brakes
+    // (EMERGENCY) and the tracker plans again.
     const FaultTransition* emergency = entered(r, TrackerState::kEmergency);
     if (emergency != nullptr) {
-        EXPECT_GE(emergency->t, 2.95);
-        EXPECT_EQ(emergency->reason, TransitionReason::kCollisionAhead);
+        EXPECT_EQ(emergency->reason, TransitionReason::kCollisionAhead) << transitions_text(r);
         EXPECT_NE(entered(r, TrackerState::kTracking, emergency->t), nullptr);
     }
 }
