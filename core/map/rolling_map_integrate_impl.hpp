@@ -5,9 +5,12 @@
 //
 // A frame is integrated in three passes, so that each voxel changes at most once per frame per
 // kind and a hit wins over a miss:
-//   1. readings -> endpoints: invalid (zero, NaN, Inf, nearer than min_range) and masked
-//      readings are dropped; a reading beyond max_range becomes a clear-only endpoint at
-//      max_range; endpoints falling in the same voxel (per kind) are merged into one ray.
+//   1. readings -> endpoints: invalid (zero, NaN, Inf, nearer than min_range) readings are
+//      dropped; a reading beyond max_range becomes a clear-only endpoint at max_range, a
+//      depth-image reading on the masked target one at the mask's near side (a masked point
+//      of a cloud is dropped); endpoints falling in the same voxel (per kind) are merged into
+//      one ray. A frame never casts more rays than it has readings, and a masked reading's
+//      ray is shorter than the hit it replaces.
 //   2. every hit voxel is updated once (stamped "hit this frame"); with guard_hit_neighbours
 //      its 26 neighbours not hit are stamped "guarded" (see guard_neighbours).
 //   3. one DDA ray per merged endpoint, from the sensor origin to the endpoint voxel's centre:
@@ -260,12 +263,19 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const DepthFrame& frame) {
                 rejects_.count(MapReject::kReadingTooNear);
                 continue;
             }
+            Eigen::Vector3d point(a * depth, b * depth, depth);
             if (mask.contains(u, v, depth)) {
                 ++report.readings_masked;
                 rejects_.count(MapReject::kReadingMasked);
+                // The ray crossed free space before it met the person: it clears up to the
+                // mask's near side, or the space between the vehicle and the person it follows
+                // would stay unknown (and, within the near radius, block).
+                const double near = mask.depth_min * std::sqrt(1.0 + a * a + b * b);
+                if (near >= min_range && near < range)
+                    add_reading(rotation * (point * (mask.depth_min / depth)) + origin, false,
+                                report);
                 continue;
             }
-            Eigen::Vector3d point(a * depth, b * depth, depth);
             const bool hit = range <= max_range;
             if (hit) {
                 ++report.readings_hit;

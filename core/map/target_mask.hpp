@@ -1,7 +1,8 @@
 // Leaving the tracked target out of the map. The target's predicted box (grown by a margin) is
-// projected into the depth image; a pixel is skipped when it falls inside the projected
+// projected into the depth image; a pixel is masked when it falls inside the projected
 // rectangle AND its depth lies within the box's depth span, so obstacles in front of the
-// person and background behind it are still integrated.
+// person and background behind it are still integrated. A masked reading only clears space up
+// to the box's near side (RollingMap::integrate).
 #pragma once
 
 #include <Eigen/Core>

@@ -119,10 +119,18 @@ TEST(FaultMission, HiddenTargetRelocatesThenHoldsThenTracksAgain) {
     ASSERT_NE(relocating, nullptr);
     EXPECT_EQ(relocating->reason, TransitionReason::kTargetLost);
     EXPECT_LT(relocating->t, 1.0 + params.tracker_relocate_timeout_s + 0.1);
+    // HOLD when the loss has lasted the hold timeout, or sooner when a brake on the way to where
+    // the target was seen (EMERGENCY: unseen space near that spot, hidden behind the person's
+    // mask) stops the vehicle with the target still lost.
     const FaultTransition* hold = entered(r, TrackerState::kHold, relocating->t);
-    ASSERT_NE(hold, nullptr);
-    EXPECT_EQ(hold->reason, TransitionReason::kTargetLostLong);
-    EXPECT_NEAR(hold->t, 1.0 + params.tracker_hold_timeout_s, 0.1);
+    ASSERT_NE(hold, nullptr) << transitions_text(r);
+    if (hold->reason == TransitionReason::kTargetLostLong) {
+        EXPECT_NEAR(hold->t, 1.0 + params.tracker_hold_timeout_s, 0.1);
+    } else {
+        EXPECT_EQ(hold->reason, TransitionReason::kStopped) << transitions_text(r);
+        EXPECT_EQ(hold->from, TrackerState::kEmergency);
+        EXPECT_LT(hold->t, 1.0 + params.tracker_hold_timeout_s + 0.1);
+    }
     const FaultTransition* again = entered(r, TrackerState::kTracking, hold->t);
     ASSERT_NE(again, nullptr) << "never tracked again after the window";
     EXPECT_EQ(again->reason, TransitionReason::kTargetSeen);

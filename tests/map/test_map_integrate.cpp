@@ -378,6 +378,10 @@ TEST(MapIntegrate, TheTrackedTargetDoesNotBecomeAWall) {
             r = map->integrate(f);
         }
         const Eigen::Vector3d person_front(1.32, 0.05, 1.05);
+        // Between the camera and the mask's near side (person 1.55 m away, box half width
+        // 0.25 + margin 0.3): the rays that met the person cleared it.
+        const Eigen::Vector3d before_person(0.75, 0.05, 1.05);
+        EXPECT_EQ(map->voxel_state(before_person), VoxelState::kFree) << masked;
         if (masked) {
             EXPECT_GT(r.readings_masked, 0u);
             EXPECT_NE(map->voxel_state(person_front), VoxelState::kOccupied);
