@@ -117,8 +117,8 @@ map::IntegrationReport Tracker<Caps>::on_depth_frame(map::DepthFrame& frame) {
     // On the ground and climbing, the target cameras may not see the person standing in front
     // yet (they look up at them) while the depth camera sees their legs: unmasked, those would
     // be mapped as an obstacle that stays where the person stood, hidden behind them (masked)
-    // while the vehicle follows, until it is too near to see. The take-off climbs inside the
-    // known-free bubble, so frames wait for the target or the end of the take-off.
+    // while the vehicle follows, until it is too near to see. The climb is a vertical quintic
+    // that does not consult the map, so frames can wait for the target or the end of it.
     if (state_ == TrackerState::kTakeoff && !frame.target.enabled) {
         ++counters_.depth_frames_deferred;
         map::IntegrationReport report;
