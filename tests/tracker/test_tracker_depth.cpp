@@ -27,6 +27,14 @@ struct WallFrame {
     }
 };
 
+// Frames are stamped with the newest vehicle state the tracker has (so the pose is known
+// exactly, however the lanes were scheduled); between frames the harness runs until a newer
+// state has arrived (a map takes frames in time order only).
+void run_until_a_new_state(Harness& h) {
+    const Timestamp last = h.tracker().vehicle().stamp;
+    for (int i = 0; i < 20 && h.tracker().vehicle().stamp <= last; ++i) h.run(0.01);
+}
+
 // Voxels of the wall raised by a hit above the free level the harness's perfect sensor keeps
 // around the vehicle (it marks that space free ten times a second, so look right away).
 std::size_t hit_ahead(Harness& h) {
@@ -51,11 +59,11 @@ TEST(TrackerDepth, TakingOffWithoutATargetDefersFramesThenIntegratesThem) {
     const WallFrame wall;
     const std::uint64_t integrated = h.tracker().counters().depth_frames;
     for (int i = 0; i < 3; ++i) {
-        map::DepthFrame f = wall.frame(Timestamp::from_seconds(h.time()));
+        map::DepthFrame f = wall.frame(h.tracker().vehicle().stamp);
         const map::IntegrationReport report = h.tracker().on_depth_frame(f);
         EXPECT_EQ(report.status, Status::kNotReady);
         EXPECT_EQ(hit_ahead(h), 0u);
-        h.run(0.05);
+        run_until_a_new_state(h);
     }
     EXPECT_EQ(h.tracker().counters().depth_frames_deferred, 3u);
     EXPECT_EQ(h.tracker().counters().depth_frames, integrated);
@@ -65,10 +73,10 @@ TEST(TrackerDepth, TakingOffWithoutATargetDefersFramesThenIntegratesThem) {
     h.run(0.2);
     ASSERT_EQ(h.tracker().state(), TrackerState::kTakeoff);
     for (int i = 0; i < 3; ++i) {
-        map::DepthFrame f = wall.frame(Timestamp::from_seconds(h.time()));
+        map::DepthFrame f = wall.frame(h.tracker().vehicle().stamp);
         EXPECT_EQ(h.tracker().on_depth_frame(f).status, Status::kOk);
         EXPECT_GT(hit_ahead(h), 0u);
-        h.run(0.05);
+        run_until_a_new_state(h);
     }
     EXPECT_EQ(h.tracker().counters().depth_frames_deferred, 3u);
     EXPECT_EQ(h.tracker().counters().depth_frames, integrated + 3u);
