@@ -19,6 +19,7 @@
 // Merging keys on global cells and every ray runs on the world-fixed lattice, so the updates
 // of a voxel do not depend on where the window is (rolling equivalence).
 
+#include <algorithm>
 #include <cmath>
 
 #include "map/rolling_map.hpp"
@@ -268,12 +269,13 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const DepthFrame& frame) {
                 ++report.readings_masked;
                 rejects_.count(MapReject::kReadingMasked);
                 // The ray crossed free space before it met the person: it clears up to the
-                // mask's near side, or the space between the vehicle and the person it follows
-                // would stay unknown (and, within the near radius, block).
-                const double near = mask.depth_min * std::sqrt(1.0 + a * a + b * b);
+                // mask's near side (never beyond max_range), or the space between the vehicle
+                // and the person it follows would stay unknown (and, within the near radius,
+                // block).
+                const double near =
+                    std::min(mask.depth_min * std::sqrt(1.0 + a * a + b * b), max_range);
                 if (near >= min_range && near < range)
-                    add_reading(rotation * (point * (mask.depth_min / depth)) + origin, false,
-                                report);
+                    add_reading(rotation * (point * (near / range)) + origin, false, report);
                 continue;
             }
             const bool hit = range <= max_range;

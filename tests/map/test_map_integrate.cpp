@@ -395,6 +395,30 @@ TEST(MapIntegrate, TheTrackedTargetDoesNotBecomeAWall) {
     }
 }
 
+// A masked reading clears no farther than an unmasked one would: with the person's box beyond
+// max_range, up to max_range.
+TEST(MapIntegrate, AMaskedReadingClearsNoFartherThanMaxRange) {
+    MapConfig c = test_config();
+    c.max_range = 2.0;
+    const BodyPose body = test::pose_at(kStart);
+    const Eigen::Vector3d person = kStart + Eigen::Vector3d(3.0, 0.0, 0.0);
+    const Eigen::AlignedBox3d person_box(person - Eigen::Vector3d(0.25, 0.25, 0.9),
+                                         person + Eigen::Vector3d(0.25, 0.25, 0.9));
+    const auto depth = test::render_depth({person_box}, test::camera_to_world(body),
+                                          test::small_intrinsics(), kWidth, kHeight);
+    auto map = test::make_map<SmallMap>(c, kStart);
+    DepthFrame f = test::make_frame(depth, kWidth, kHeight, body, 1.0);
+    f.target.enabled = true;
+    f.target.center = person;
+    f.target.radius = 0.25;
+    f.target.height = 1.8;
+    const IntegrationReport r = map->integrate(f);
+    EXPECT_GT(r.readings_masked, 0u);
+    // The box's near side is 2.45 m ahead; the clear rays stop at 2.0 m.
+    EXPECT_EQ(map->voxel_state(kStart + Eigen::Vector3d(1.5, 0.0, 0.0)), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(kStart + Eigen::Vector3d(2.25, 0.0, 0.0)), VoxelState::kUnknown);
+}
+
 TEST(MapIntegrate, PointCloudTargetMaskUsesTheWorldBox) {
     auto map = test::make_map<SmallMap>(test_config(), kStart);
     std::vector<Eigen::Vector3d> points = {{1.5, 0.0, 0.0}, {1.5, 1.5, 0.0}};

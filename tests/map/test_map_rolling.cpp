@@ -209,6 +209,7 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
         config.guard_hit_neighbours = guard_hits;
         auto map = test::make_map<MovingMap>(config, Eigen::Vector3d(0, 0, 1));
         int free_boxes = 0;
+        std::uint32_t masked = 0;  // masked readings clear up to the mask: that path runs too
         {
             kestrel::test::NoHeapScope guard("rolling map steady state");
             for (int i = 0; i < 10; ++i) {
@@ -219,7 +220,7 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
                                                 kHeight, body, 1.0 + i);
                 f.target.enabled = true;
                 f.target.center = Eigen::Vector3d(2.5, -1.0, 1.0);
-                (void)map->integrate(f);
+                masked += map->integrate(f).readings_masked;
                 for (int k = 0; k < 50; ++k) {
                     const Eigen::Vector3d c(0.1 * k - 2.0, 0.3, 1.0);
                     free_boxes += map->is_box_free(
@@ -230,6 +231,7 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
             }
         }
         EXPECT_GT(free_boxes, 0) << guard_hits;
+        EXPECT_GT(masked, 0u) << guard_hits;
     }
 }
 
