@@ -171,6 +171,10 @@ class RollingMap final : public OccupancyQuery {
                       Eigen::Isometry3d& sensor_to_world);
     void begin_frame(const Eigen::Vector3d& sensor_origin);
     void add_reading(const Eigen::Vector3d& endpoint, bool hit, IntegrationReport& report);
+    // A reading on the masked target: its ray clears space up to where it enters the target's
+    // box (`entry` of the way along `ray`, which is `range` long), never beyond max_range.
+    void add_masked_reading(const Eigen::Vector3d& ray, double range, double entry,
+                            IntegrationReport& report);
     CellIndex ray_end_cell(std::uint32_t ray) const;  // a rays_ entry's endpoint cell
     void cast_rays(IntegrationReport& report);
     void guard_neighbours(const CellIndex& e, std::uint8_t hit_code, std::uint8_t guard_code);

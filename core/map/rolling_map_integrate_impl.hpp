@@ -7,8 +7,8 @@
 // kind and a hit wins over a miss:
 //   1. readings -> endpoints: invalid (zero, NaN, Inf, nearer than min_range) readings are
 //      dropped; a reading beyond max_range becomes a clear-only endpoint at max_range, a
-//      depth-image reading on the masked target one at the mask's near side (a masked point
-//      of a cloud is dropped); endpoints falling in the same voxel (per kind) are merged into
+//      reading on the masked target one where its ray enters the target's box (also capped at
+//      max_range); endpoints falling in the same voxel (per kind) are merged into
 //      one ray. A frame never casts more rays than it has readings, and a masked reading's
 //      ray is shorter than the hit it replaces.
 //   2. every hit voxel is updated once (stamped "hit this frame"); with guard_hit_neighbours
@@ -94,6 +94,18 @@ void RollingMap<N, Z, R>::add_reading(const Eigen::Vector3d& endpoint, bool hit,
     }
     word |= bit;
     rays_[ray_count_++] = index | (hit ? rolling_map_detail::kRayHitFlag : 0u);
+}
+
+// The ray crossed free space before it met the person: without the clear, the space between
+// the vehicle and the person it follows would stay unknown (and, within the near radius, block).
+template <std::size_t N, std::size_t Z, std::size_t R>
+void RollingMap<N, Z, R>::add_masked_reading(const Eigen::Vector3d& ray, double range, double entry,
+                                             IntegrationReport& report) {
+    ++report.readings_masked;
+    rejects_.count(MapReject::kReadingMasked);
+    const double clear = std::min(entry * range, config_.max_range);
+    if (clear >= config_.min_range)
+        add_reading(sensor_origin_ + ray * (clear / range), false, report);
 }
 
 template <std::size_t N, std::size_t Z, std::size_t R>
@@ -236,6 +248,7 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const DepthFrame& frame) {
         return report;
     const ImageMask mask = project_target_mask(frame.target, config_.target_mask_margin,
                                                camera_to_world, k, frame.width, frame.height);
+    const Eigen::AlignedBox3d masked_box = target_box(frame.target, config_.target_mask_margin);
     const Eigen::Matrix3d rotation = camera_to_world.linear();
     const Eigen::Vector3d origin = camera_to_world.translation();
     begin_frame(origin);
@@ -266,17 +279,16 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const DepthFrame& frame) {
             }
             Eigen::Vector3d point(a * depth, b * depth, depth);
             if (mask.contains(u, v, depth)) {
-                ++report.readings_masked;
-                rejects_.count(MapReject::kReadingMasked);
-                // The ray crossed free space before it met the person: it clears up to the
-                // mask's near side (never beyond max_range), or the space between the vehicle
-                // and the person it follows would stay unknown (and, within the near radius,
-                // block).
-                const double near =
-                    std::min(mask.depth_min * std::sqrt(1.0 + a * a + b * b), max_range);
-                if (near >= min_range && near < range)
-                    add_reading(rotation * (point * (near / range)) + origin, false, report);
-                continue;
+                // Exactly where the ray enters the box, not at the depth of its nearest corner:
+                // off the optical axis or with the camera tilted (the vehicle accelerating)
+                // that plane lies well short of the box's near side, and the voxels in between
+                // stayed unknown.
+                const Eigen::Vector3d ray = rotation * point;
+                const double entry = segment_box_entry(masked_box, origin, ray);
+                if (entry >= 0.0) {
+                    add_masked_reading(ray, range, entry, report);
+                    continue;
+                }
             }
             const bool hit = range <= max_range;
             if (hit) {
@@ -325,8 +337,9 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const PointCloudFrame& frame) {
         }
         const Eigen::Vector3d world = rotation * point + origin;
         if (frame.target.enabled && masked_box.contains(world)) {
-            ++report.readings_masked;
-            rejects_.count(MapReject::kReadingMasked);
+            const Eigen::Vector3d ray = world - origin;
+            add_masked_reading(ray, range,
+                               std::max(segment_box_entry(masked_box, origin, ray), 0.0), report);
             continue;
         }
         const bool hit = range <= config_.max_range;

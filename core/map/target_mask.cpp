@@ -15,6 +15,25 @@ Eigen::AlignedBox3d target_box(const TargetMask& target, double margin) {
     return Eigen::AlignedBox3d(target.center - half, target.center + half);
 }
 
+double segment_box_entry(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
+                         const Eigen::Vector3d& delta) {
+    double enter = 0.0;
+    double leave = 1.0;
+    for (int i = 0; i < 3; ++i) {
+        const double lo = box.min()[i] - origin[i];
+        const double hi = box.max()[i] - origin[i];
+        if (std::fabs(delta[i]) < 1e-12) {  // parallel to this slab: inside it or never
+            if (lo > 0.0 || hi < 0.0) return -1.0;
+            continue;
+        }
+        const double a = lo / delta[i];
+        const double b = hi / delta[i];
+        enter = std::max(enter, std::min(a, b));
+        leave = std::min(leave, std::max(a, b));
+    }
+    return enter <= leave ? enter : -1.0;
+}
+
 ImageMask project_target_mask(const TargetMask& target, double margin,
                               const Eigen::Isometry3d& camera_to_world,
                               const PinholeIntrinsics& intrinsics, int width, int height) {

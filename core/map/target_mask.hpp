@@ -1,8 +1,9 @@
 // Leaving the tracked target out of the map. The target's predicted box (grown by a margin) is
 // projected into the depth image; a pixel is masked when it falls inside the projected
-// rectangle AND its depth lies within the box's depth span, so obstacles in front of the
-// person and background behind it are still integrated. A masked reading only clears space up
-// to the box's near side (RollingMap::integrate).
+// rectangle, its depth lies within the box's depth span (both quick rejects) AND its ray enters
+// the box before the reading, so obstacles in front of the person, beside it and background
+// behind it are still integrated. A masked reading only clears space up to where its ray enters
+// the box (RollingMap::integrate).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,6 +15,11 @@ namespace kestrel::map {
 
 // The target's box in the world: half width radius + margin, height + 2 margin.
 Eigen::AlignedBox3d target_box(const TargetMask& target, double margin);
+
+// Where the segment origin + s delta (s in [0, 1]) first meets `box`: that s, 0 when `origin`
+// is inside, negative when the segment misses the box.
+double segment_box_entry(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
+                         const Eigen::Vector3d& delta);
 
 struct ImageMask {
     bool active = false;

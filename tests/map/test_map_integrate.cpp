@@ -419,6 +419,79 @@ TEST(MapIntegrate, AMaskedReadingClearsNoFartherThanMaxRange) {
     EXPECT_EQ(map->voxel_state(kStart + Eigen::Vector3d(2.25, 0.0, 0.0)), VoxelState::kUnknown);
 }
 
+TEST(TargetMask, SegmentBoxEntryIsWhereTheSegmentFirstMeetsTheBox) {
+    const Eigen::AlignedBox3d box(Eigen::Vector3d(1, -1, 0), Eigen::Vector3d(2, 1, 2));
+    const Eigen::Vector3d o(0, 0, 1);
+    EXPECT_DOUBLE_EQ(segment_box_entry(box, o, Eigen::Vector3d(4, 0, 0)), 0.25);
+    EXPECT_DOUBLE_EQ(segment_box_entry(box, o, Eigen::Vector3d(2, 0.5, 0.5)), 0.5);
+    EXPECT_LT(segment_box_entry(box, o, Eigen::Vector3d(0.5, 0, 0)), 0.0);  // ends before it
+    EXPECT_LT(segment_box_entry(box, o, Eigen::Vector3d(4, 8, 0)), 0.0);    // passes beside
+    EXPECT_LT(segment_box_entry(box, o, Eigen::Vector3d(0, 3, 0)), 0.0);    // parallel, outside
+    EXPECT_DOUBLE_EQ(segment_box_entry(box, Eigen::Vector3d(1.5, 0, 1), Eigen::Vector3d(1, 0, 0)),
+                     0.0);  // starts inside
+}
+
+// Pitched (the vehicle accelerates or brakes), the plane of the box's nearest corner lies well
+// short of its near side: the clear rays must still reach the near side, or a band of unknown
+// voxels stays in front of the person the vehicle follows.
+TEST(MapIntegrate, MaskedRaysClearUpToTheBoxWithTheCameraTilted) {
+    BodyPose body = test::pose_at(kStart);
+    body.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(-0.21, Eigen::Vector3d::UnitY()));
+    const Eigen::Vector3d person(1.55, 0.05, 0.95);
+    const Eigen::AlignedBox3d person_box(person - Eigen::Vector3d(0.25, 0.25, 0.9),
+                                         person + Eigen::Vector3d(0.25, 0.25, 0.9));
+    const auto depth = test::render_depth({person_box}, test::camera_to_world(body),
+                                          test::small_intrinsics(), kWidth, kHeight);
+    auto map = test::make_map<SmallMap>(test_config(), kStart);
+    DepthFrame f = test::make_frame(depth, kWidth, kHeight, body, 1.0);
+    f.target.enabled = true;
+    f.target.center = person;
+    f.target.radius = 0.25;
+    f.target.height = 1.8;
+    const IntegrationReport r = map->integrate(f);
+    EXPECT_GT(r.readings_masked, 0u);
+    // The box (margin 0.3) starts at x = 1.0; its nearest corner's depth plane meets the
+    // horizontal ray at x = 0.72.
+    EXPECT_EQ(map->voxel_state(Eigen::Vector3d(0.85, 0.05, 1.05)), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(Eigen::Vector3d(0.95, 0.05, 1.05)), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(Eigen::Vector3d(1.15, 0.05, 1.05)), VoxelState::kUnknown);
+}
+
+// The projected rectangle is larger than the box: a reading inside the rectangle and the
+// box's depth span whose ray passes beside the box is not the person, and is mapped.
+TEST(MapIntegrate, AReadingBesideTheTargetBoxIsMapped) {
+    // The camera looks down on the person's box from above its top, so the far top corners
+    // set the rectangle's upper edge and the near ones its width.
+    const BodyPose body = test::pose_at(Eigen::Vector3d(0.05, 0.05, 2.4));
+    const Eigen::Vector3d person(1.55, 0.05, 0.95);
+    const Eigen::AlignedBox3d person_box(person - Eigen::Vector3d(0.25, 0.25, 0.9),
+                                         person + Eigen::Vector3d(0.25, 0.25, 0.9));
+    const Eigen::AlignedBox3d pole(Eigen::Vector3d(1.45, 0.68, -1), Eigen::Vector3d(1.55, 0.78, 3));
+    const auto depth = test::render_depth({person_box, pole}, test::camera_to_world(body),
+                                          test::small_intrinsics(), kWidth, kHeight);
+    TargetMask target;
+    target.enabled = true;
+    target.center = person;
+    target.radius = 0.25;
+    target.height = 1.8;
+    // Towards the pole 25 degrees left and 10 degrees down: inside the rectangle and the depth
+    // span, yet the ray passes the box's top-left edge at y 0.65 > 0.6.
+    const ImageMask mask =
+        project_target_mask(target, test_config().target_mask_margin, test::camera_to_world(body),
+                            test::small_intrinsics(), kWidth, kHeight);
+    const double u = 31.5 - 40.0 * std::tan(25.0 * M_PI / 180.0);
+    const double v = 23.5 + 40.0 * std::tan(10.0 * M_PI / 180.0) / std::cos(25.0 * M_PI / 180.0);
+    ASSERT_TRUE(mask.contains(u, v, 1.4));
+    auto map = test::make_map<SmallMap>(test_config(), body.position);
+    for (int i = 1; i <= 4; ++i) {
+        DepthFrame f = test::make_frame(depth, kWidth, kHeight, body, i);
+        f.target = target;
+        EXPECT_GT(map->integrate(f).readings_masked, 0u);
+    }
+    EXPECT_EQ(map->voxel_state(Eigen::Vector3d(1.47, 0.72, 2.15)), VoxelState::kOccupied);
+    EXPECT_NE(map->voxel_state(Eigen::Vector3d(1.32, 0.05, 1.85)), VoxelState::kOccupied);
+}
+
 TEST(MapIntegrate, PointCloudTargetMaskUsesTheWorldBox) {
     auto map = test::make_map<SmallMap>(test_config(), kStart);
     std::vector<Eigen::Vector3d> points = {{1.5, 0.0, 0.0}, {1.5, 1.5, 0.0}};
@@ -428,6 +501,9 @@ TEST(MapIntegrate, PointCloudTargetMaskUsesTheWorldBox) {
     const IntegrationReport r = map->integrate(f);
     EXPECT_EQ(r.readings_masked, 1u);
     EXPECT_EQ(r.voxels_hit, 1u);
+    // The masked point clears its ray up to the box (half width 0.4 + margin 0.3).
+    EXPECT_EQ(map->voxel_state(kStart + Eigen::Vector3d(0.75, 0.0, 0.0)), VoxelState::kFree);
+    EXPECT_EQ(map->voxel_state(kStart + Eigen::Vector3d(1.05, 0.0, 0.0)), VoxelState::kUnknown);
 }
 
 }  // namespace
