@@ -42,6 +42,20 @@ Eigen::AlignedBox3d wall_at(double x) {
     return Eigen::AlignedBox3d(Eigen::Vector3d(x, -20, -5), Eigen::Vector3d(x + 0.2, 20, 10));
 }
 
+// A person (half width 0.25 m, 1.8 m tall) standing at `centre`, and the mask that follows them.
+Eigen::AlignedBox3d person_box_at(const Eigen::Vector3d& centre) {
+    const Eigen::Vector3d half(0.25, 0.25, 0.9);
+    return Eigen::AlignedBox3d(centre - half, centre + half);
+}
+TargetMask person_mask_at(const Eigen::Vector3d& centre) {
+    TargetMask target;
+    target.enabled = true;
+    target.center = centre;
+    target.radius = 0.25;
+    target.height = 1.8;
+    return target;
+}
+
 TEST(MapIntegrate, WallVoxelsAreHitOncePerFrameAndBecomeOccupied) {
     auto map = test::make_map<SmallMap>(test_config(), kStart);
     const BodyPose body = test::pose_at(kStart);
@@ -360,8 +374,7 @@ TEST(TargetMask, ProjectsTheBoxAndGatesByDepth) {
 TEST(MapIntegrate, TheTrackedTargetDoesNotBecomeAWall) {
     const BodyPose body = test::pose_at(kStart);
     const Eigen::Vector3d person(1.55, 0.05, 0.95);
-    const Eigen::AlignedBox3d person_box(person - Eigen::Vector3d(0.25, 0.25, 0.9),
-                                         person + Eigen::Vector3d(0.25, 0.25, 0.9));
+    const Eigen::AlignedBox3d person_box = person_box_at(person);
     const Eigen::AlignedBox3d pole(Eigen::Vector3d(0.83, 0.35, -1), Eigen::Vector3d(0.93, 0.45, 3));
     const auto depth =
         test::render_depth({wall_at(3.03), person_box, pole}, test::camera_to_world(body),
@@ -371,10 +384,8 @@ TEST(MapIntegrate, TheTrackedTargetDoesNotBecomeAWall) {
         IntegrationReport r;
         for (int i = 1; i <= 4; ++i) {
             DepthFrame f = test::make_frame(depth, kWidth, kHeight, body, i);
+            f.target = person_mask_at(person);
             f.target.enabled = masked;
-            f.target.center = person;
-            f.target.radius = 0.25;
-            f.target.height = 1.8;
             r = map->integrate(f);
         }
         const Eigen::Vector3d person_front(1.32, 0.05, 1.05);
@@ -402,16 +413,12 @@ TEST(MapIntegrate, AMaskedReadingClearsNoFartherThanMaxRange) {
     c.max_range = 2.0;
     const BodyPose body = test::pose_at(kStart);
     const Eigen::Vector3d person = kStart + Eigen::Vector3d(3.0, 0.0, 0.0);
-    const Eigen::AlignedBox3d person_box(person - Eigen::Vector3d(0.25, 0.25, 0.9),
-                                         person + Eigen::Vector3d(0.25, 0.25, 0.9));
+    const Eigen::AlignedBox3d person_box = person_box_at(person);
     const auto depth = test::render_depth({person_box}, test::camera_to_world(body),
                                           test::small_intrinsics(), kWidth, kHeight);
     auto map = test::make_map<SmallMap>(c, kStart);
     DepthFrame f = test::make_frame(depth, kWidth, kHeight, body, 1.0);
-    f.target.enabled = true;
-    f.target.center = person;
-    f.target.radius = 0.25;
-    f.target.height = 1.8;
+    f.target = person_mask_at(person);
     const IntegrationReport r = map->integrate(f);
     EXPECT_GT(r.readings_masked, 0u);
     // The box's near side is 2.45 m ahead; the clear rays stop at 2.0 m.
@@ -438,16 +445,12 @@ TEST(MapIntegrate, MaskedRaysClearUpToTheBoxWithTheCameraTilted) {
     BodyPose body = test::pose_at(kStart);
     body.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(-0.21, Eigen::Vector3d::UnitY()));
     const Eigen::Vector3d person(1.55, 0.05, 0.95);
-    const Eigen::AlignedBox3d person_box(person - Eigen::Vector3d(0.25, 0.25, 0.9),
-                                         person + Eigen::Vector3d(0.25, 0.25, 0.9));
+    const Eigen::AlignedBox3d person_box = person_box_at(person);
     const auto depth = test::render_depth({person_box}, test::camera_to_world(body),
                                           test::small_intrinsics(), kWidth, kHeight);
     auto map = test::make_map<SmallMap>(test_config(), kStart);
     DepthFrame f = test::make_frame(depth, kWidth, kHeight, body, 1.0);
-    f.target.enabled = true;
-    f.target.center = person;
-    f.target.radius = 0.25;
-    f.target.height = 1.8;
+    f.target = person_mask_at(person);
     const IntegrationReport r = map->integrate(f);
     EXPECT_GT(r.readings_masked, 0u);
     // The box (margin 0.3) starts at x = 1.0; its nearest corner's depth plane meets the
@@ -464,16 +467,11 @@ TEST(MapIntegrate, AReadingBesideTheTargetBoxIsMapped) {
     // set the rectangle's upper edge and the near ones its width.
     const BodyPose body = test::pose_at(Eigen::Vector3d(0.05, 0.05, 2.4));
     const Eigen::Vector3d person(1.55, 0.05, 0.95);
-    const Eigen::AlignedBox3d person_box(person - Eigen::Vector3d(0.25, 0.25, 0.9),
-                                         person + Eigen::Vector3d(0.25, 0.25, 0.9));
+    const Eigen::AlignedBox3d person_box = person_box_at(person);
     const Eigen::AlignedBox3d pole(Eigen::Vector3d(1.45, 0.68, -1), Eigen::Vector3d(1.55, 0.78, 3));
     const auto depth = test::render_depth({person_box, pole}, test::camera_to_world(body),
                                           test::small_intrinsics(), kWidth, kHeight);
-    TargetMask target;
-    target.enabled = true;
-    target.center = person;
-    target.radius = 0.25;
-    target.height = 1.8;
+    const TargetMask target = person_mask_at(person);
     // Towards the pole 25 degrees left and 10 degrees down: inside the rectangle and the depth
     // span, yet the ray passes the box's top-left edge at y 0.65 > 0.6.
     const ImageMask mask =
