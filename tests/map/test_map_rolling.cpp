@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -210,6 +211,10 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
         auto map = test::make_map<MovingMap>(config, Eigen::Vector3d(0, 0, 1));
         int free_boxes = 0;
         std::uint32_t masked = 0;  // masked readings clear up to the mask: that path runs too
+        std::uint32_t masked_points = 0;
+        const std::array<Eigen::Vector3d, 3> cloud_points = {Eigen::Vector3d(2.0, 0.0, 0.0),
+                                                             Eigen::Vector3d(2.5, 1.0, 0.2),
+                                                             Eigen::Vector3d(1.0, -0.8, -0.3)};
         {
             kestrel::test::NoHeapScope guard("rolling map steady state");
             for (int i = 0; i < 10; ++i) {
@@ -221,6 +226,16 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
                 f.target.enabled = true;
                 f.target.center = Eigen::Vector3d(2.5, -1.0, 1.0);
                 masked += map->integrate(f).readings_masked;
+                // A point cloud with the person on its first point: a masked point clears its
+                // ray up to the person's box.
+                PointCloudFrame cloud;
+                cloud.stamp = Timestamp::from_seconds(1.5 + i);
+                cloud.points = cloud_points.data();
+                cloud.count = cloud_points.size();
+                cloud.body = body;
+                cloud.target.enabled = true;
+                cloud.target.center = body.position + body.orientation * cloud_points[0];
+                masked_points += map->integrate(cloud).readings_masked;
                 for (int k = 0; k < 50; ++k) {
                     const Eigen::Vector3d c(0.1 * k - 2.0, 0.3, 1.0);
                     free_boxes += map->is_box_free(
@@ -232,6 +247,7 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
         }
         EXPECT_GT(free_boxes, 0) << guard_hits;
         EXPECT_GT(masked, 0u) << guard_hits;
+        EXPECT_EQ(masked_points, 10u) << guard_hits;
     }
 }
 
