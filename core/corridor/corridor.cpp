@@ -38,8 +38,11 @@ const char* to_string(CorridorStatus status) {
 
 namespace {
 
-// Any motion along an axis puts the face it heads for into the first growth phase.
-constexpr double kMinTravel = 1e-6;
+// How far the path goes beyond the seed's sample, per face (-x, +x, -y, +y, -z, +z), before it
+// first leaves the growth reach: what the first growth phase must cover.
+struct Excursion {
+    double face[6] = {0, 0, 0, 0, 0, 0};
+};
 
 // Samples the path at a spacing of at most `spacing` (through its speed bound).
 class Sampler {
@@ -74,21 +77,28 @@ bool inside_with_margin(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p
            (p.array() <= box.max().array() - margin).all();
 }
 
-// Greedy growth in two phases: first only the faces the path leaves through (`travel`, the
-// path's displacement over the next growth length), so the cube reaches along the path before
-// it widens; then all faces. Faces take turns; a face whose slab is not free halves its step
-// (down to an eighth) and stops below that or at the growth limit.
+// Greedy growth in two phases: first only the faces the path goes through, each no further
+// than the path goes beyond the seed (plus `slack`), so the cube reaches along the path before
+// it widens (a face grown early to its limit can close the way for another the path needs);
+// then all faces. Faces take turns; a face whose slab is not free halves its step (down to an
+// eighth) and stops below that or at the growth limit.
 Eigen::AlignedBox3d grow(const map::OccupancyQuery& map, const Eigen::AlignedBox3d& seed,
-                         const Eigen::Vector3d& travel, double min_travel,
-                         const CorridorConfig& config, CorridorStats& stats) {
+                         const Excursion& excursion, double slack, const CorridorConfig& config,
+                         CorridorStats& stats) {
     Eigen::AlignedBox3d box = seed;
-    bool active[6] = {true, true, true, true, true, true};
     double grown[6] = {0, 0, 0, 0, 0, 0};
     double face_step[6];
     for (double& step : face_step) step = config.growth_step_m;
+    bool blocked[6] = {false, false, false, false, false, false};
     const double min_step = config.growth_step_m / 8.0;
-    const double limit = config.max_growth_m + 1e-9;
+    const double limit = config.max_growth_m;
     for (int phase = 0; phase < 2; ++phase) {
+        bool active[6];
+        double reach[6];
+        for (int face = 0; face < 6; ++face) {
+            active[face] = !blocked[face] && (phase == 1 || excursion.face[face] > 0.0);
+            reach[face] = phase == 0 ? std::min(limit, excursion.face[face] + slack) : limit;
+        }
         bool any = true;
         while (any) {
             any = false;
@@ -96,12 +106,8 @@ Eigen::AlignedBox3d grow(const map::OccupancyQuery& map, const Eigen::AlignedBox
                 const int axis = face / 2;
                 const bool upper = face % 2 == 1;
                 if (!active[face]) continue;
-                if (phase == 0 &&
-                    !(upper ? travel[axis] >= min_travel : travel[axis] <= -min_travel)) {
-                    continue;
-                }
-                const double step = std::min(face_step[face], config.max_growth_m - grown[face]);
-                if (grown[face] + step > limit || step <= 1e-12) {
+                const double step = std::min(face_step[face], reach[face] - grown[face]);
+                if (step <= 1e-12) {
                     active[face] = false;
                     continue;
                 }
@@ -117,7 +123,10 @@ Eigen::AlignedBox3d grow(const map::OccupancyQuery& map, const Eigen::AlignedBox
                 if (!map.is_box_free(slab)) {
                     // Halve the step up to the obstacle, so the cube can reach close to it.
                     face_step[face] *= 0.5;
-                    if (face_step[face] < min_step) active[face] = false;
+                    if (face_step[face] < min_step) {
+                        active[face] = false;
+                        blocked[face] = true;  // and stays so in the second phase
+                    }
                     any = true;
                     continue;
                 }
@@ -134,15 +143,19 @@ Eigen::AlignedBox3d grow(const map::OccupancyQuery& map, const Eigen::AlignedBox
     return box;
 }
 
-// The path's displacement from sample `from` to the first sample outside the growth reach.
-Eigen::Vector3d travel_from(const Sampler& samples, int from, double reach) {
+// The path's excursions beyond sample `from`, up to the first sample outside the growth reach.
+Excursion excursion_from(const Sampler& samples, int from, double reach) {
     const Eigen::Vector3d origin = samples.at(from);
-    Eigen::Vector3d last = origin;
+    Excursion e;
     for (int i = from + 1; i <= samples.last(); ++i) {
-        last = samples.at(i);
-        if ((last - origin).cwiseAbs().maxCoeff() > reach) break;
+        const Eigen::Vector3d d = samples.at(i) - origin;
+        for (int axis = 0; axis < 3; ++axis) {
+            e.face[2 * axis] = std::max(e.face[2 * axis], -d[axis]);
+            e.face[2 * axis + 1] = std::max(e.face[2 * axis + 1], d[axis]);
+        }
+        if (d.cwiseAbs().maxCoeff() > reach) break;
     }
-    return last - origin;
+    return e;
 }
 
 // Splits the single cube at the path's middle sample along the axis the path travels most.
@@ -210,11 +223,13 @@ CorridorStatus build_corridor(const map::OccupancyQuery& map, const PathCurve& p
     if (!samples.valid() || !samples.at(0).allFinite()) return CorridorStatus::kInvalidInput;
 
     const double reach = config.max_growth_m + delta;
+    // The first phase covers the path with room for the containment margin and the next seed.
+    const double slack = margin + delta;
     const Eigen::AlignedBox3d first_seed = cube_around(samples.at(0), delta);
     ++stats.box_checks;
     if (!map.is_box_free(first_seed)) return CorridorStatus::kStartBlocked;
     (void)cubes.push_back(
-        grow(map, first_seed, travel_from(samples, 0, reach), kMinTravel, config, stats));
+        grow(map, first_seed, excursion_from(samples, 0, reach), slack, config, stats));
     int previous = 0;  // sample index of the current cube's seed
     int before = -1;   // ... and of the cube before it
     std::size_t reseeded = 0;
@@ -231,8 +246,7 @@ CorridorStatus build_corridor(const map::OccupancyQuery& map, const PathCurve& p
             if (cubes.full()) return CorridorStatus::kCapacity;
             (void)meetings.push_back(Meeting{samples.at(meet), samples.time(meet)});
             (void)cubes.push_back(grow(map, cube_around(samples.at(meet), half),
-                                       travel_from(samples, meet, reach), kMinTravel, config,
-                                       stats));
+                                       excursion_from(samples, meet, reach), slack, config, stats));
             before = previous;
             previous = meet;
             continue;
@@ -250,7 +264,7 @@ CorridorStatus build_corridor(const map::OccupancyQuery& map, const PathCurve& p
             while (h >= 0.25 * delta && !inside_with_margin(back, q, h)) h *= 0.5;
             if (h < 0.25 * delta) continue;
             const Eigen::AlignedBox3d grown = grow(
-                map, cube_around(q, h), travel_from(samples, c, reach), kMinTravel, config, stats);
+                map, cube_around(q, h), excursion_from(samples, c, reach), slack, config, stats);
             const int leave_grown = leave_index(samples, grown, c, margin);
             double unused = delta;
             if (leave_grown > samples.last() ||

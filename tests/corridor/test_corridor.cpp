@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <vector>
 
 #include "alloc_guard.hpp"
 #include "base/rng.hpp"
@@ -75,6 +77,53 @@ TEST(Corridor, LongPathGivesOverlappingFreeCubesThatContainIt) {
             EXPECT_GT(corridor.meetings[i].time, corridor.meetings[i - 1].time);
         }
     }
+}
+
+// A path through `points` at constant speed.
+class Polyline final : public PathCurve {
+  public:
+    Polyline(std::vector<Eigen::Vector3d> points, double speed)
+        : points_(std::move(points)), speed_(speed) {}
+    double duration() const override {
+        double length = 0.0;
+        for (std::size_t i = 1; i < points_.size(); ++i)
+            length += (points_[i] - points_[i - 1]).norm();
+        return length / speed_;
+    }
+    Eigen::Vector3d position(double t) const override {
+        double left = std::max(t, 0.0) * speed_;
+        for (std::size_t i = 1; i < points_.size(); ++i) {
+            const double leg = (points_[i] - points_[i - 1]).norm();
+            if (left <= leg) return points_[i - 1] + (points_[i] - points_[i - 1]) * (left / leg);
+            left -= leg;
+        }
+        return points_.back();
+    }
+    double speed_bound() const override { return speed_; }
+
+  private:
+    std::vector<Eigen::Vector3d> points_;
+    double speed_;
+};
+
+// A path that first heads a little way towards a box's corner, then turns back past it: the
+// cube must reach along the short first leg before it widens towards the box, or no cube fits
+// the turn (grown the other way round, the cube's +x face meets the box within 0.32 m).
+TEST(Corridor, TheCubeReachesAlongAShortLegBeforeItWidens) {
+    sim::Obstacle box;
+    box.shape = sim::ObstacleShape::kBox;
+    box.center = Eigen::Vector2d(1.05, 1.1);
+    box.half_size = Eigen::Vector2d(0.45, 0.45);  // footprint from (0.6, 0.65)
+    const sim::World world = test::empty_world({box});
+    const Polyline path({Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, 0, 1),
+                         Eigen::Vector3d(0.0, 0.2, 1), Eigen::Vector3d(-0.6, 0.2, 1)},
+                        1.0);
+    Corridor<16> corridor;
+    ASSERT_EQ(corridor.build(world, path, CorridorConfig{}), CorridorStatus::kOk);
+    const CorridorCheck check =
+        check_corridor(world, path, corridor.cubes, corridor.meetings, 0.005);
+    EXPECT_TRUE(check.ok()) << check.cubes_free << check.overlaps_valid << check.path_contained;
+    expect_growth_bounded(corridor.cubes, CorridorConfig{});
 }
 
 TEST(Corridor, SearchPathsInBenchmarkWorldsGiveValidCorridors) {
