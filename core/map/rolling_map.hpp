@@ -18,10 +18,12 @@
 //   before the vehicle gets there; unknown space nearer than that cannot be. Two things keep
 //   the near region mostly known, so sideways planning still works: the known-free bubble at
 //   take-off (free_bubble_radius, default 1.0 m = the near radius) and the fact that space
-//   beside the vehicle was in front of it, and observed, a moment earlier. (clear_footprint,
-//   off on every board, frees the unknown voxels inside the body at each frame;
-//   unknown_inflation_radius, 0 on every board, makes near unknown voxels block their
-//   surroundings as occupied ones do.)
+//   beside the vehicle was in front of it, and observed, a moment earlier. A near unknown
+//   voxel blocks every cell within unknown_inflation_radius of it (the body radius, 0.2 m, on
+//   every board): the body, not only its centre, keeps out of unseen space. Unknown voxels
+//   inside the last frame's target box are masked, not unseen: they block only themselves.
+//   (clear_footprint, off on every board, frees the unknown voxels inside the body at each
+//   frame.)
 //   Trajectory validation should still check the committed trajectory against this map.
 #pragma once
 
@@ -164,6 +166,11 @@ class RollingMap final : public OccupancyQuery {
     bool unknown_blocks(const CellIndex& c) const;
     ColumnBits near_unknown_levels(std::int32_t x, std::int32_t y, std::int32_t z0,
                                    std::int32_t z1) const;
+    ColumnBits near_only(std::int32_t x, std::int32_t y, ColumnBits bits) const;
+    bool within_near_radius(const CellIndex& lo, const CellIndex& hi) const;
+    // Levels of column (x, y) inside the last frame's target box (0 outside it or without one).
+    ColumnBits target_levels(std::int32_t x, std::int32_t y) const;
+    void note_target_box(bool enabled, const Eigen::AlignedBox3d& box);
 
     // rolling_map_integrate_impl.hpp
     bool accept_frame(Timestamp stamp, const BodyPose& body, const Eigen::Isometry3d& extrinsic,
@@ -213,6 +220,12 @@ class RollingMap final : public OccupancyQuery {
     std::int32_t origin_x_ = 0;
     std::int32_t origin_y_ = 0;
     Eigen::Vector3d vehicle_position_ = Eigen::Vector3d::Zero();
+    // The masked person's box of the last frame, in cells. Unknown voxels inside it are unknown
+    // because they were masked, not unseen: they block as usual but do not inflate into the
+    // space around the person (the minimum target distance keeps the vehicle off them).
+    CellIndex target_lo_;
+    CellIndex target_hi_;
+    bool target_box_valid_ = false;
     Timestamp last_stamp_;
     bool has_frame_ = false;
     bool initialized_ = false;

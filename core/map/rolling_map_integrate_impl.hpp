@@ -204,6 +204,14 @@ void RollingMap<N, Z, R>::guard_neighbours(const CellIndex& e, std::uint8_t hit_
 }
 
 template <std::size_t N, std::size_t Z, std::size_t R>
+void RollingMap<N, Z, R>::note_target_box(bool enabled, const Eigen::AlignedBox3d& box) {
+    target_box_valid_ = enabled && box.min().allFinite() && box.max().allFinite();
+    if (!target_box_valid_) return;
+    target_lo_ = grid_.cell_of(box.min());
+    target_hi_ = grid_.cell_of(box.max());
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
 void RollingMap<N, Z, R>::end_frame(Timestamp stamp, const Eigen::Vector3d& body_position,
                                     IntegrationReport& report) {
     if (config_.clear_footprint) {
@@ -249,6 +257,7 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const DepthFrame& frame) {
     const ImageMask mask = project_target_mask(frame.target, config_.target_mask_margin,
                                                camera_to_world, k, frame.width, frame.height);
     const Eigen::AlignedBox3d masked_box = target_box(frame.target, config_.target_mask_margin);
+    note_target_box(frame.target.enabled, masked_box);
     const Eigen::Matrix3d rotation = camera_to_world.linear();
     const Eigen::Vector3d origin = camera_to_world.translation();
     begin_frame(origin);
@@ -318,6 +327,7 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const PointCloudFrame& frame) {
                       sensor_to_world))
         return report;
     const Eigen::AlignedBox3d masked_box = target_box(frame.target, config_.target_mask_margin);
+    note_target_box(frame.target.enabled, masked_box);
     const Eigen::Matrix3d rotation = sensor_to_world.linear();
     const Eigen::Vector3d origin = sensor_to_world.translation();
     begin_frame(origin);

@@ -48,14 +48,51 @@ bool RollingMap<N, Z, R>::unknown_blocks(const CellIndex& c) const {
     if (rolling_map_detail::squared_distance(grid_.center_of(c), vehicle_position_) >
         reach * reach * (1.0 + 1e-9) + 1e-12)
         return false;
+    if (near_unknown_levels(c.x, c.y, c.z, c.z) != 0) return true;  // the cell itself
+    const std::int32_t reach_cells = unknown_kernel_.reach();
+    const bool all_near =
+        within_near_radius(CellIndex{c.x - reach_cells, c.y - reach_cells, c.z - reach_cells},
+                           CellIndex{c.x + reach_cells, c.y + reach_cells, c.z + reach_cells});
     for (const KernelColumn* k = unknown_kernel_.columns_begin();
          k != unknown_kernel_.columns_end(); ++k) {
         const std::int32_t x = c.x + k->dx;
         const std::int32_t y = c.y + k->dy;
         if (!in_window(CellIndex{x, y, 0})) continue;
-        if (near_unknown_levels(x, y, c.z - k->half_height, c.z + k->half_height) != 0) return true;
+        ColumnBits candidates = unknown_bits_[column_index(x, y)] &
+                                level_range(c.z - k->half_height, c.z + k->half_height) &
+                                static_cast<ColumnBits>(~target_levels(x, y));
+        if (candidates != 0 && !all_near) candidates = near_only(x, y, candidates);
+        if (candidates != 0) return true;
     }
     return false;
+}
+
+// Whether every voxel centre of the cell range lo..hi lies within the near radius of the vehicle
+// (then the per-voxel distance test can be skipped): the farthest centre is at a corner.
+template <std::size_t N, std::size_t Z, std::size_t R>
+bool RollingMap<N, Z, R>::within_near_radius(const CellIndex& lo, const CellIndex& hi) const {
+    const double r = config_.unknown_near_radius;
+    const Eigen::Vector3d a = grid_.center_of(lo);
+    const Eigen::Vector3d b = grid_.center_of(hi);
+    const double dx =
+        std::max(std::abs(a.x() - vehicle_position_.x()), std::abs(b.x() - vehicle_position_.x()));
+    const double dy =
+        std::max(std::abs(a.y() - vehicle_position_.y()), std::abs(b.y() - vehicle_position_.y()));
+    const double dz =
+        std::max(std::abs(a.z() - vehicle_position_.z()), std::abs(b.z() - vehicle_position_.z()));
+    // A margin of a hundredth of a cell keeps rounding from ever counting a far voxel near.
+    const double margin = 0.01 * grid_.resolution();
+    const double reach = r - margin;
+    return reach > 0.0 && (dx * dx + dy * dy) + dz * dz <= reach * reach;
+}
+
+template <std::size_t N, std::size_t Z, std::size_t R>
+typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::target_levels(std::int32_t x,
+                                                                            std::int32_t y) const {
+    if (!target_box_valid_ || x < target_lo_.x || x > target_hi_.x || y < target_lo_.y ||
+        y > target_hi_.y)
+        return 0;
+    return level_range(target_lo_.z, target_hi_.z);
 }
 
 // Unknown levels z0..z1 (clipped to the band) of column (x, y) within the near radius of the
@@ -66,7 +103,14 @@ typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::near_unknown_level
     z0 = std::max<std::int32_t>(z0, 0);
     z1 = std::min<std::int32_t>(z1, levels_ - 1);
     if (z0 > z1) return 0;
-    ColumnBits bits = unknown_bits_[column_index(x, y)] & level_range(z0, z1);
+    return near_only(x, y, unknown_bits_[column_index(x, y)] & level_range(z0, z1));
+}
+
+// The levels of `bits` in column (x, y) whose voxel centres lie within the near radius.
+template <std::size_t N, std::size_t Z, std::size_t R>
+typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::near_only(std::int32_t x,
+                                                                        std::int32_t y,
+                                                                        ColumnBits bits) const {
     ColumnBits blocked = 0;
     const double r = config_.unknown_near_radius;
     while (bits != 0) {
@@ -136,24 +180,34 @@ bool RollingMap<N, Z, R>::is_box_free(const Eigen::AlignedBox3d& box) const {
     const Eigen::AlignedBox3d centres(grid_.center_of(lo), grid_.center_of(hi));
     const double r = config_.unknown_near_radius;
     const double inflation = config_.unknown_inflation_radius;
-    const double res = grid_.resolution();
     Eigen::AlignedBox3d widened = centres;
     widened.min().array() -= inflation;
     widened.max().array() += inflation;
     if (widened.squaredExteriorDistance(vehicle_position_) > r * r * (1.0 + 1e-9) + 1e-12)
         return true;
-    const auto reach = static_cast<std::int32_t>(unknown_kernel_.reach());
-    const double limit = inflation * inflation + 1e-6 * res * res;
+    // By columns: a column's offset (ex, ey) from the box's cell range picks the kernel's half
+    // height, which bounds the levels within the radius of the range (exactly the voxels whose
+    // centres lie within it of the box's cell centres).
+    const std::int32_t reach = unknown_kernel_.reach();
+    const bool all_near = within_near_radius(CellIndex{lo.x - reach, lo.y - reach, lo.z - reach},
+                                             CellIndex{hi.x + reach, hi.y + reach, hi.z + reach});
     for (std::int32_t y = lo.y - reach; y <= hi.y + reach; ++y) {
+        const std::int32_t ey = y < lo.y ? lo.y - y : (y > hi.y ? y - hi.y : 0);
         for (std::int32_t x = lo.x - reach; x <= hi.x + reach; ++x) {
-            if (!in_window(CellIndex{x, y, 0})) continue;
-            ColumnBits near = near_unknown_levels(x, y, lo.z - reach, hi.z + reach);
-            while (near != 0) {
-                const auto z = static_cast<std::int32_t>(__builtin_ctzll(near));
-                near &= static_cast<ColumnBits>(near - 1);
-                if (centres.squaredExteriorDistance(grid_.center_of(CellIndex{x, y, z})) <= limit)
-                    return false;
+            const std::int32_t ex = x < lo.x ? lo.x - x : (x > hi.x ? x - hi.x : 0);
+            const int half = unknown_kernel_.half_height_at(ex, ey);
+            if (half < 0 || !in_window(CellIndex{x, y, 0})) continue;
+            ColumnBits candidates =
+                unknown_bits_[column_index(x, y)] & level_range(lo.z - half, hi.z + half);
+            if (candidates == 0) continue;
+            // Inside the target box only the box's own cells are blocked (no inflation).
+            const ColumnBits in_target = target_levels(x, y);
+            if (in_target != 0) {
+                const ColumnBits own = ex == 0 && ey == 0 ? level_range(lo.z, hi.z) : 0;
+                candidates &= static_cast<ColumnBits>(~in_target | own);
             }
+            if (candidates != 0 && !all_near) candidates = near_only(x, y, candidates);
+            if (candidates != 0) return false;
         }
     }
     return true;

@@ -71,6 +71,7 @@ void RollingMap<N, Z, R>::clear_storage() {
     frame_tag_ = 0;
     inflated_bits_.fill(0);
     unknown_bits_.fill(band_bits_);
+    target_box_valid_ = false;
 }
 
 template <std::size_t N, std::size_t Z, std::size_t R>

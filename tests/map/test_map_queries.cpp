@@ -297,5 +297,60 @@ TEST(MapUnknownPolicy, InflatedNearUnknownBlocksWithinItsRadiusOnly) {
     }
 }
 
+// Unknown voxels inside the masked person's box are unknown because they were masked, not
+// because nothing looked there: they still block themselves, but not the space around them, so
+// the body-radius inflation of near unknown space does not push the vehicle off its stand-off.
+TEST(MapUnknownPolicy, UnknownInsideTheTargetBoxIsNotInflated) {
+    const Eigen::Vector3d vehicle(0.05, 0.05, 1.05);
+    const Eigen::Vector3d person(0.85, 0.05, 1.05);  // box half width 0.25 + 0.1 m margin
+    MapConfig c = query_config(UnknownPolicy::kOccupiedNearVehicle);
+    c.unknown_inflation_radius = 0.2;
+    c.target_mask_margin = 0.1;
+    auto map = test::make_map<SmallMap>(c, vehicle);
+    // Known free everywhere except one voxel inside the person's box and one beside the vehicle
+    // as far from it (0.5 m), off the box.
+    const Eigen::Vector3d in_box = person + Eigen::Vector3d(-0.3, 0.0, 0.0);
+    const Eigen::Vector3d off_box = vehicle + Eigen::Vector3d(0.0, 0.5, 0.0);
+    const CellIndex a = map->grid().cell_of(in_box);
+    const CellIndex b = map->grid().cell_of(off_box);
+    const CellIndex v = map->grid().cell_of(vehicle);
+    for (int x = -20; x <= 20; ++x)
+        for (int y = -20; y <= 20; ++y)
+            for (int z = 0; z < map->levels(); ++z) {
+                const CellIndex cell{v.x + x, v.y + y, z};
+                if ((cell.x == a.x && cell.y == a.y && cell.z == a.z) ||
+                    (cell.x == b.x && cell.y == b.y && cell.z == b.z))
+                    continue;
+                const Eigen::Vector3d centre = map->grid().center_of(cell);
+                map->mark_free(Eigen::AlignedBox3d(centre, centre));
+            }
+    const Eigen::Vector3d beside_in = in_box + Eigen::Vector3d(-0.1, 0.1, 0.0);    // 0.14 m
+    const Eigen::Vector3d beside_off = off_box + Eigen::Vector3d(0.1, -0.1, 0.0);  // 0.14 m
+    const auto box_at = [](const Eigen::Vector3d& p) {
+        return Eigen::AlignedBox3d(p.array() - 0.02, p.array() + 0.02);
+    };
+    for (const bool masked : {false, true}) {
+        PointCloudFrame f;  // no points: the pose and the person's mask only
+        f.stamp = Timestamp::from_seconds(masked ? 2.0 : 1.0);
+        f.body = test::pose_at(vehicle);
+        f.target.enabled = masked;
+        f.target.center = person;
+        f.target.radius = 0.25;
+        f.target.height = 1.8;
+        ASSERT_EQ(map->integrate(f).status, Status::kOk);
+        ASSERT_EQ(map->voxel_state(in_box), VoxelState::kUnknown);
+        // Each unknown voxel blocks itself either way.
+        EXPECT_FALSE(map->is_free(in_box)) << masked;
+        EXPECT_FALSE(map->is_box_free(box_at(in_box))) << masked;
+        EXPECT_FALSE(map->is_free(off_box)) << masked;
+        // Its surroundings: inflated off the box always, inside it only without a mask.
+        EXPECT_FALSE(map->is_free(beside_off)) << masked;
+        EXPECT_FALSE(map->is_box_free(box_at(beside_off))) << masked;
+        EXPECT_EQ(map->is_free(beside_in), masked);
+        EXPECT_EQ(map->is_box_free(box_at(beside_in)), masked);
+        EXPECT_EQ(map->is_segment_free(vehicle, beside_in), masked);
+    }
+}
+
 }  // namespace
 }  // namespace kestrel::map
