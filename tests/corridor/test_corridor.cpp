@@ -1,13 +1,12 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <memory>
-#include <vector>
 
 #include "alloc_guard.hpp"
 #include "base/rng.hpp"
 #include "corridor/corridor.hpp"
 #include "corridor/corridor_check.hpp"
+#include "corridor/polyline_path.hpp"
 #include "params/params.hpp"
 #include "search/kinodynamic_search.hpp"
 #include "tests/search/search_test_support.hpp"
@@ -79,33 +78,6 @@ TEST(Corridor, LongPathGivesOverlappingFreeCubesThatContainIt) {
     }
 }
 
-// A path through `points` at constant speed.
-class Polyline final : public PathCurve {
-  public:
-    Polyline(std::vector<Eigen::Vector3d> points, double speed)
-        : points_(std::move(points)), speed_(speed) {}
-    double duration() const override {
-        double length = 0.0;
-        for (std::size_t i = 1; i < points_.size(); ++i)
-            length += (points_[i] - points_[i - 1]).norm();
-        return length / speed_;
-    }
-    Eigen::Vector3d position(double t) const override {
-        double left = std::max(t, 0.0) * speed_;
-        for (std::size_t i = 1; i < points_.size(); ++i) {
-            const double leg = (points_[i] - points_[i - 1]).norm();
-            if (left <= leg) return points_[i - 1] + (points_[i] - points_[i - 1]) * (left / leg);
-            left -= leg;
-        }
-        return points_.back();
-    }
-    double speed_bound() const override { return speed_; }
-
-  private:
-    std::vector<Eigen::Vector3d> points_;
-    double speed_;
-};
-
 // A path that first heads a little way towards a box's corner, then turns back past it: the
 // cube must reach along the short first leg before it widens towards the box, or no cube fits
 // the turn (grown the other way round, the cube's +x face meets the box within 0.32 m).
@@ -115,9 +87,11 @@ TEST(Corridor, TheCubeReachesAlongAShortLegBeforeItWidens) {
     box.center = Eigen::Vector2d(1.05, 1.1);
     box.half_size = Eigen::Vector2d(0.45, 0.45);  // footprint from (0.6, 0.65)
     const sim::World world = test::empty_world({box});
-    const Polyline path({Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, 0, 1),
-                         Eigen::Vector3d(0.0, 0.2, 1), Eigen::Vector3d(-0.6, 0.2, 1)},
-                        1.0);
+    StaticVector<Eigen::Vector3d, 4> points;
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, 0, 1),
+                                     Eigen::Vector3d(0.0, 0.2, 1), Eigen::Vector3d(-0.6, 0.2, 1)})
+        ASSERT_TRUE(points.push_back(p));
+    const PolylinePath path(points, 1.0);
     Corridor<16> corridor;
     ASSERT_EQ(corridor.build(world, path, CorridorConfig{}), CorridorStatus::kOk);
     const CorridorCheck check =
