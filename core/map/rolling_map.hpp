@@ -164,8 +164,7 @@ class RollingMap final : public OccupancyQuery {
     void clear_columns(const Clip& leaving);
     void inflate_into(const Clip& source, const Clip& target);
     bool unknown_blocks(const CellIndex& c) const;
-    ColumnBits near_unknown_levels(std::int32_t x, std::int32_t y, std::int32_t z0,
-                                   std::int32_t z1) const;
+    bool near_unknown_reaches(const CellIndex& lo, const CellIndex& hi) const;
     ColumnBits near_only(std::int32_t x, std::int32_t y, ColumnBits bits) const;
     bool within_near_radius(const CellIndex& lo, const CellIndex& hi) const;
     // Levels of column (x, y) inside the last frame's target box (0 outside it or without one).

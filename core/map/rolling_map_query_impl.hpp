@@ -48,21 +48,35 @@ bool RollingMap<N, Z, R>::unknown_blocks(const CellIndex& c) const {
     if (rolling_map_detail::squared_distance(grid_.center_of(c), vehicle_position_) >
         reach * reach * (1.0 + 1e-9) + 1e-12)
         return false;
-    if (near_unknown_levels(c.x, c.y, c.z, c.z) != 0) return true;  // the cell itself
-    const std::int32_t reach_cells = unknown_kernel_.reach();
-    const bool all_near =
-        within_near_radius(CellIndex{c.x - reach_cells, c.y - reach_cells, c.z - reach_cells},
-                           CellIndex{c.x + reach_cells, c.y + reach_cells, c.z + reach_cells});
-    for (const KernelColumn* k = unknown_kernel_.columns_begin();
-         k != unknown_kernel_.columns_end(); ++k) {
-        const std::int32_t x = c.x + k->dx;
-        const std::int32_t y = c.y + k->dy;
-        if (!in_window(CellIndex{x, y, 0})) continue;
-        ColumnBits candidates = unknown_bits_[column_index(x, y)] &
-                                level_range(c.z - k->half_height, c.z + k->half_height) &
-                                static_cast<ColumnBits>(~target_levels(x, y));
-        if (candidates != 0 && !all_near) candidates = near_only(x, y, candidates);
-        if (candidates != 0) return true;
+    return near_unknown_reaches(c, c);
+}
+
+// Whether a near unknown voxel blocks a cell of the range lo..hi: one within the kernel of it
+// (by columns: a column's offset (ex, ey) from the range picks the kernel's half height, which
+// bounds the levels within the radius of the range), or, inside the last frame's target box,
+// one in the range itself (masked voxels are not inflated).
+template <std::size_t N, std::size_t Z, std::size_t R>
+bool RollingMap<N, Z, R>::near_unknown_reaches(const CellIndex& lo, const CellIndex& hi) const {
+    const std::int32_t reach = unknown_kernel_.reach();
+    const bool all_near = within_near_radius(CellIndex{lo.x - reach, lo.y - reach, lo.z - reach},
+                                             CellIndex{hi.x + reach, hi.y + reach, hi.z + reach});
+    for (std::int32_t y = lo.y - reach; y <= hi.y + reach; ++y) {
+        const std::int32_t ey = y < lo.y ? lo.y - y : (y > hi.y ? y - hi.y : 0);
+        for (std::int32_t x = lo.x - reach; x <= hi.x + reach; ++x) {
+            const std::int32_t ex = x < lo.x ? lo.x - x : (x > hi.x ? x - hi.x : 0);
+            const int half = unknown_kernel_.half_height_at(ex, ey);
+            if (half < 0 || !in_window(CellIndex{x, y, 0})) continue;
+            ColumnBits candidates =
+                unknown_bits_[column_index(x, y)] & level_range(lo.z - half, hi.z + half);
+            if (candidates == 0) continue;
+            const ColumnBits in_target = target_levels(x, y);
+            if (in_target != 0) {
+                const ColumnBits own = ex == 0 && ey == 0 ? level_range(lo.z, hi.z) : 0;
+                candidates &= static_cast<ColumnBits>(~in_target | own);
+            }
+            if (candidates != 0 && !all_near) candidates = near_only(x, y, candidates);
+            if (candidates != 0) return true;
+        }
     }
     return false;
 }
@@ -93,17 +107,6 @@ typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::target_levels(std:
         y > target_hi_.y)
         return 0;
     return level_range(target_lo_.z, target_hi_.z);
-}
-
-// Unknown levels z0..z1 (clipped to the band) of column (x, y) within the near radius of the
-// vehicle.
-template <std::size_t N, std::size_t Z, std::size_t R>
-typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::near_unknown_levels(
-    std::int32_t x, std::int32_t y, std::int32_t z0, std::int32_t z1) const {
-    z0 = std::max<std::int32_t>(z0, 0);
-    z1 = std::min<std::int32_t>(z1, levels_ - 1);
-    if (z0 > z1) return 0;
-    return near_only(x, y, unknown_bits_[column_index(x, y)] & level_range(z0, z1));
 }
 
 // The levels of `bits` in column (x, y) whose voxel centres lie within the near radius.
@@ -185,32 +188,7 @@ bool RollingMap<N, Z, R>::is_box_free(const Eigen::AlignedBox3d& box) const {
     widened.max().array() += inflation;
     if (widened.squaredExteriorDistance(vehicle_position_) > r * r * (1.0 + 1e-9) + 1e-12)
         return true;
-    // By columns: a column's offset (ex, ey) from the box's cell range picks the kernel's half
-    // height, which bounds the levels within the radius of the range (exactly the voxels whose
-    // centres lie within it of the box's cell centres).
-    const std::int32_t reach = unknown_kernel_.reach();
-    const bool all_near = within_near_radius(CellIndex{lo.x - reach, lo.y - reach, lo.z - reach},
-                                             CellIndex{hi.x + reach, hi.y + reach, hi.z + reach});
-    for (std::int32_t y = lo.y - reach; y <= hi.y + reach; ++y) {
-        const std::int32_t ey = y < lo.y ? lo.y - y : (y > hi.y ? y - hi.y : 0);
-        for (std::int32_t x = lo.x - reach; x <= hi.x + reach; ++x) {
-            const std::int32_t ex = x < lo.x ? lo.x - x : (x > hi.x ? x - hi.x : 0);
-            const int half = unknown_kernel_.half_height_at(ex, ey);
-            if (half < 0 || !in_window(CellIndex{x, y, 0})) continue;
-            ColumnBits candidates =
-                unknown_bits_[column_index(x, y)] & level_range(lo.z - half, hi.z + half);
-            if (candidates == 0) continue;
-            // Inside the target box only the box's own cells are blocked (no inflation).
-            const ColumnBits in_target = target_levels(x, y);
-            if (in_target != 0) {
-                const ColumnBits own = ex == 0 && ey == 0 ? level_range(lo.z, hi.z) : 0;
-                candidates &= static_cast<ColumnBits>(~in_target | own);
-            }
-            if (candidates != 0 && !all_near) candidates = near_only(x, y, candidates);
-            if (candidates != 0) return false;
-        }
-    }
-    return true;
+    return !near_unknown_reaches(lo, hi);
 }
 
 template <std::size_t N, std::size_t Z, std::size_t R>
