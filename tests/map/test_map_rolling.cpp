@@ -208,6 +208,9 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
     for (const bool guard_hits : {false, true}) {
         MapConfig config = base_config();
         config.guard_hit_neighbours = guard_hits;
+        // The boards' map: hit neighbours guarded and near unknown voxels inflated by the body
+        // radius (the box and segment queries below then take the inflated, person's-box path).
+        config.unknown_inflation_radius = guard_hits ? 0.2 : 0.0;
         auto map = test::make_map<MovingMap>(config, Eigen::Vector3d(0, 0, 1));
         int free_boxes = 0;
         std::uint32_t masked = 0;  // masked readings clear up to the mask: that path runs too
