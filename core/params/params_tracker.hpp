@@ -45,6 +45,16 @@
     X(bool, tracker_relocate_end_at_rest, true, 0, 1,                                          \
       "re-locating ends at rest (else at the predicted target velocity)")                      \
     X(double, tracker_relocate_speed, 2.0, 0.1, 20.0, "nominal speed along re-locating paths") \
+    X(double, tracker_guide_distance_m, 2.5, 0.0, 100.0,                                       \
+      "stuck while the target is farther than this: plan along a grid path (0: never)")        \
+    X(double, tracker_guide_stuck_radius_m, 0.75, 0.0, 10.0,                                   \
+      "stuck: the vehicle has not left a circle of this radius for tracker_guide_stuck_s")     \
+    X(double, tracker_guide_stuck_s, 1.5, 0.1, 60.0,                                           \
+      "how long the vehicle must stay in that circle to be stuck")                             \
+    X(double, tracker_guide_lookahead_m, 4.0, 0.2, 20.0,                                       \
+      "guided plans fly this much of the grid path, to rest at its end")                       \
+    X(int, tracker_guide_max_expansions, 10000, 1, 1000000,                                    \
+      "expansion budget of a guided plan's coarse grid search (within the grid budget)")       \
     X(double, tracker_link_loss_land_s, 5.0, 0.0, 600.0,                                       \
       "link lost this long: land when it returns (0: never)")                                  \
     X(double, tracker_low_battery, 0.15, 0.0, 1.0, "battery share at which the vehicle lands") \

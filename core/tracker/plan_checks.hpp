@@ -31,6 +31,29 @@ class FencedMap final : public map::OccupancyQuery {
     Eigen::AlignedBox3d fence_;
 };
 
+// The map seen on a grid twice as coarse, where a cell is free only when the whole cell is: a
+// grid path over it has a free cube of one fine cell's half width around every point, room
+// for a corridor to follow it through any gap it takes (a fine-grid path may thread a gap a
+// single cell wide that no corridor cube fits).
+class CoarseClearanceMap final : public map::OccupancyQuery {
+  public:
+    explicit CoarseClearanceMap(const map::OccupancyQuery& inner)
+        : inner_(inner), half_(inner.resolution()) {}
+    double resolution() const override { return 2.0 * half_; }
+    Eigen::AlignedBox3d bounds() const override { return inner_.bounds(); }
+    bool is_free(const Eigen::Vector3d& p) const override {
+        return inner_.is_box_free(Eigen::AlignedBox3d(p.array() - half_, p.array() + half_));
+    }
+    bool is_box_free(const Eigen::AlignedBox3d& box) const override {
+        return inner_.is_box_free(
+            Eigen::AlignedBox3d(box.min().array() - half_, box.max().array() + half_));
+    }
+
+  private:
+    const map::OccupancyQuery& inner_;
+    double half_;
+};
+
 struct CollisionCheck {
     bool collides = false;
     double time_to_collision_s = 0.0;  // from `from` to the first sample not free

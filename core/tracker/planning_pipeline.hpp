@@ -2,7 +2,10 @@
 //   tracking:    kinodynamic search towards the stand-off future -> corridor -> back-end;
 //   re-locating: grid path to where the target was last seen, joined with the repaired
 //                predicted path after it -> corridor -> back-end (ending at rest or at the
-//                predicted target velocity).
+//                predicted target velocity);
+//   guided:      grid path (on a coarse grid of whole free cells) to the stand-off point, its
+//                first look-ahead -> corridor -> back-end, to rest (the way out of a pocket
+//                the hybrid A*'s horizon cannot see past).
 // Every stage has its own work budget; the back-end validates before anything is returned.
 // Stage times are read from an optional stopwatch clock for reports only.
 #pragma once
@@ -17,6 +20,8 @@
 #include "search/grid_astar.hpp"
 #include "search/kinodynamic_search.hpp"
 #include "search/path_repair.hpp"
+#include "tracker/plan_checks.hpp"
+#include "tracker/target_goals.hpp"
 #include "tracker/tracker_config.hpp"
 #include "tracker/tracker_types.hpp"
 
@@ -81,6 +86,37 @@ class PlanningPipeline {
         return optimize(map, start, end, out, status);
     }
 
+    // Only a grid path that reaches `goal` guides: a partial one ends at the expanded cell
+    // nearest the goal, which is where a pocket traps the vehicle. The path's first
+    // `lookahead_m` is flown, to rest at its end (the next cycles plan again from further on).
+    // guide_detour() is then the whole path's length over the straight distance.
+    PlanOutcome plan_guided(const map::OccupancyQuery& map, const traj::KinematicState& start,
+                            const Eigen::Vector3d& goal, double lookahead_m, Trajectory& out,
+                            CycleStatus& status) {
+        const Timestamp t0 = now();
+        search::GridCounters counters;
+        const CoarseClearanceMap coarse(map);
+        const auto budget =
+            std::min(grid_left_, static_cast<std::uint32_t>(config_->guide_max_expansions));
+        status.grid = grid_.find_path(coarse, start.p, goal, points_, counters, budget);
+        grid_left_ -= std::min(grid_left_, counters.expansions);
+        status.expansions = counters.expansions;
+        if (status.grid != search::GridStatus::kReached || points_.size() < 2) {
+            status.front_us += (now() - t0).us();
+            return PlanOutcome::kSearchFailed;
+        }
+        guide_detour_ = corridor::PolylinePath(points_, 1.0).length() /
+                        std::max((goal - start.p).norm(), config_->map.resolution);
+        truncate_path(lookahead_m);
+        const PlanOutcome corridor =
+            build_corridor(map, corridor::PolylinePath(points_, config_->relocate_speed), status);
+        status.front_us += (now() - t0).us();
+        if (corridor != PlanOutcome::kCommitted) return corridor;
+        traj::KinematicState end;
+        end.p = points_[points_.size() - 1];
+        return optimize(map, start, end, out, status);
+    }
+
     // `predicted` may be null (no prediction left): then only the grid path is flown.
     PlanOutcome plan_relocating(const map::OccupancyQuery& map, const traj::KinematicState& start,
                                 const Eigen::Vector3d& goal, const corridor::PathCurve* predicted,
@@ -126,6 +162,7 @@ class PlanningPipeline {
         return optimize(map, start, end, out, status);
     }
 
+    double guide_detour() const { return guide_detour_; }
     const search::SearchResult& last_search() const { return result_; }
     const IVector<Eigen::AlignedBox3d>& last_corridor() const { return corridor_.cubes; }
 
@@ -156,6 +193,21 @@ class PlanningPipeline {
         return r.ok() ? PlanOutcome::kCommitted : PlanOutcome::kBackendFailed;
     }
 
+    // Cuts points_ at `length` along it (an interpolated last point).
+    void truncate_path(double length) {
+        double walked = 0.0;
+        for (std::size_t i = 1; i < points_.size(); ++i) {
+            const double step = (points_[i] - points_[i - 1]).norm();
+            if (walked + step >= length) {
+                const double f = step > 0.0 ? (length - walked) / step : 0.0;
+                points_[i] = points_[i - 1] + f * (points_[i] - points_[i - 1]);
+                while (points_.size() > i + 1) points_.pop_back();
+                return;
+            }
+            walked += step;
+        }
+    }
+
     bool append_points(const IVector<Eigen::Vector3d>& more) {
         std::size_t i = 0;
         // Skip points of the predicted path that repeat the grid path's end.
@@ -179,6 +231,7 @@ class PlanningPipeline {
     std::uint32_t search_left_ = 0;
     std::uint32_t grid_left_ = 0;
     int evaluations_left_ = 0;
+    double guide_detour_ = 1.0;
     search::SearchResult result_;
     StaticVector<Eigen::Vector3d, Caps::kPathPoints> points_;
     StaticVector<Eigen::Vector3d, Caps::kPathPoints> scratch_;

@@ -40,6 +40,7 @@ struct TrackerCounters {
     std::uint64_t plans_failed = 0;
     std::uint64_t brakes = 0;
     std::uint64_t escapes = 0;            // moves out of an obstacle's inflated margin
+    std::uint64_t guided_plans = 0;       // committed plans along a grid path (stuck)
     std::uint64_t safety_violations = 0;  // cycles whose committed trajectory collided
     std::uint64_t unverified_brakes = 0;  // brakes flown although not verified free
     std::uint64_t detections_used = 0;
@@ -195,6 +196,7 @@ class Tracker {
     void step_emergency(Timestamp now);
     PlanOutcome plan_towards_target(Timestamp now);
     PlanOutcome plan_relocation(Timestamp now);
+    bool guidance_wanted(Timestamp now, const Eigen::Vector3d& target);
     PlanOutcome injected_plan_failure();
     bool brake_from(Timestamp start);
     PlanOutcome commit_plan(PlanOutcome outcome, Timestamp start_time,
@@ -258,6 +260,10 @@ class Tracker {
     Timestamp last_detection_;
     bool have_detection_ = false;
     Eigen::Vector3d last_seen_ = Eigen::Vector3d::Zero();
+    Eigen::Vector3d stuck_anchor_ = Eigen::Vector3d::Zero();  // guidance_wanted()
+    bool stuck_anchor_valid_ = false;
+    Timestamp stuck_since_;
+    bool guiding_ = false;
 
     predict::TargetPrediction external_prediction_;
     bool use_external_prediction_ = false;

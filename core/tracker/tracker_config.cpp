@@ -31,6 +31,11 @@ TrackerConfig TrackerConfig::from_params(const Params& params) {
     c.relocate_horizon_s = params.tracker_relocate_horizon_s;
     c.relocate_end_at_rest = params.tracker_relocate_end_at_rest;
     c.relocate_speed = params.tracker_relocate_speed;
+    c.guide_distance_m = params.tracker_guide_distance_m;
+    c.guide_stuck_radius_m = params.tracker_guide_stuck_radius_m;
+    c.guide_stuck_s = params.tracker_guide_stuck_s;
+    c.guide_lookahead_m = params.tracker_guide_lookahead_m;
+    c.guide_max_expansions = params.tracker_guide_max_expansions;
     c.link_loss_land_s = params.tracker_link_loss_land_s;
     c.low_battery = params.tracker_low_battery;
     c.arrive_tolerance_m = params.tracker_arrive_tolerance_m;

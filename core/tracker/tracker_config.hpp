@@ -41,6 +41,11 @@ struct TrackerConfig {
     double relocate_horizon_s = 1.5;
     bool relocate_end_at_rest = true;
     double relocate_speed = 2.0;
+    double guide_distance_m = 2.5;
+    double guide_stuck_radius_m = 0.75;
+    double guide_stuck_s = 1.5;
+    double guide_lookahead_m = 4.0;
+    int guide_max_expansions = 10000;
     double link_loss_land_s = 5.0;
     double low_battery = 0.15;
     double arrive_tolerance_m = 0.15;

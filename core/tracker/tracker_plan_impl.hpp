@@ -24,13 +24,39 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
     });
     const double allowed = std::min(config_.min_target_distance_m, flying_on + 1.0e-3);
     PlanOutcome outcome = PlanOutcome::kNotPlanned;
+    const Standoff standoff{config_.standoff_distance_m, config_.standoff_height_m};
+    if (guidance_wanted(now, prediction.position(prediction.clamp_time(start_time)))) {
+        // Stuck far from the person: this cycle's plan follows a grid path out. A cycle runs one
+        // grid search or one hybrid A*, never both (the plan task's worst case); only a start
+        // too near an obstacle for the coarse grid leaves the cycle to the hybrid A*.
+        const StandoffFuture goal(prediction, start_time, start.p, standoff, fence());
+        outcome = pipeline_.plan_guided(fenced, start, goal.position_at(0.0),
+                                        config_.guide_lookahead_m, candidate_, status_);
+        if (status_.grid != search::GridStatus::kStartOccupied) {
+            status_.guided = true;
+            if (status_.corridor == corridor::CorridorStatus::kStartBlocked)
+                return status_.outcome = escape(start_time, start, fenced);
+            if (outcome == PlanOutcome::kCommitted &&
+                min_target_distance(candidate_.view(), start_time, prediction, 0.05) < allowed)
+                outcome = PlanOutcome::kTooCloseToTarget;
+            outcome = commit_plan(outcome, start_time, fenced);
+            if (outcome == PlanOutcome::kCommitted) ++counters_.guided_plans;
+            // Guided until the way to the person is about straight (the hybrid A* finds
+            // that), or no grid path was found (it gets the next cycles).
+            constexpr double kStraightEnough = 1.25;
+            if (status_.grid != search::GridStatus::kReached ||
+                pipeline_.guide_detour() < kStraightEnough)
+                guiding_ = false;
+            return outcome;
+        }
+    }
     // The stand-off plan first; if it passes too near the person, one retreat plan towards a
     // point twice as far out, with what the first left of the cycle's work budget.
     for (int attempt = 0; attempt < 2; ++attempt) {
         if (attempt == 1 && !pipeline_.tracking_budget_left()) break;
-        const double distance = config_.standoff_distance_m * (attempt == 0 ? 1.0 : 2.0);
-        const StandoffFuture goal(prediction, start_time, start.p,
-                                  Standoff{distance, config_.standoff_height_m}, fence());
+        const StandoffFuture goal(
+            prediction, start_time, start.p,
+            Standoff{standoff.distance_m * (attempt == 0 ? 1.0 : 2.0), standoff.height_m}, fence());
         outcome = pipeline_.plan_tracking(fenced, start, goal, candidate_, status_);
         // A start whose point is free but from which no primitive is (the vehicle hovering at
         // the edge of an inflated margin) is as stuck as a start inside it.
@@ -82,6 +108,26 @@ PlanOutcome Tracker<Caps>::plan_relocation(Timestamp now) {
         status_.corridor == corridor::CorridorStatus::kStartBlocked)
         return status_.outcome = escape(start_time, start, fenced);
     return commit_plan(outcome, start_time, fenced);
+}
+
+// Stuck: the target farther than the guide distance while the vehicle has not left a small
+// circle for the stuck time (a pocket of obstacles the search's short horizon cannot see out
+// of). From then on plans are guided along a grid path, until the target is near again or the
+// grid path no longer goes round (plan_towards_target).
+template <typename Caps>
+bool Tracker<Caps>::guidance_wanted(Timestamp now, const Eigen::Vector3d& target) {
+    if (!(config_.guide_distance_m > 0.0)) return false;
+    const Eigen::Vector3d& p = vehicle_.position;
+    const bool far = (target - p).head<2>().norm() > config_.guide_distance_m;
+    if (!far || !stuck_anchor_valid_ ||
+        (p - stuck_anchor_).head<2>().norm() > config_.guide_stuck_radius_m) {
+        stuck_anchor_ = p;
+        stuck_since_ = now;
+        stuck_anchor_valid_ = true;
+    }
+    if (!far) guiding_ = false;
+    if (far && now - stuck_since_ >= Duration::from_seconds(config_.guide_stuck_s)) guiding_ = true;
+    return guiding_;
 }
 
 // inject_planner_failure(): the cycle ends as if the front end had found no path.

@@ -90,6 +90,7 @@ struct CycleStatus {
     TransitionReason reason = TransitionReason::kNone;  // of the last transition
     PlanOutcome outcome = PlanOutcome::kNotPlanned;
     bool safety_ok = true;  // the committed trajectory was collision-free at the cycle's start
+    bool guided = false;    // planned along a grid path (the vehicle was stuck)
     search::SearchStatus search = search::SearchStatus::kNoPath;
     search::GridStatus grid = search::GridStatus::kNoPath;
     corridor::CorridorStatus corridor = corridor::CorridorStatus::kInvalidInput;

@@ -1,0 +1,106 @@
+// Guided plans: a vehicle stuck in a pocket of obstacles far from the person plans along a grid
+// path out of it, on a coarse grid of whole free cells so that a corridor can follow.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "tracker/plan_checks.hpp"
+#include "tracker_harness.hpp"
+
+namespace kestrel::tracker::test {
+namespace {
+
+// Free everywhere in the arena except inside the boxes (no inflation: the boxes are what the
+// vehicle's centre must avoid).
+class BoxesMap final : public map::OccupancyQuery {
+  public:
+    explicit BoxesMap(std::vector<Eigen::AlignedBox3d> boxes) : boxes_(std::move(boxes)) {}
+    double resolution() const override { return 0.1; }
+    Eigen::AlignedBox3d bounds() const override {
+        return Eigen::AlignedBox3d(Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(10, 10, 3));
+    }
+    bool is_free(const Eigen::Vector3d& p) const override {
+        return is_box_free(Eigen::AlignedBox3d(p, p));
+    }
+    bool is_box_free(const Eigen::AlignedBox3d& box) const override {
+        if (!bounds().contains(box)) return false;
+        for (const Eigen::AlignedBox3d& b : boxes_) {
+            if (b.intersects(box)) return false;
+        }
+        return true;
+    }
+
+  private:
+    std::vector<Eigen::AlignedBox3d> boxes_;
+};
+
+TEST(CoarseClearanceMap, AGapOneFineCellWideIsClosedOnTheCoarseGrid) {
+    // Two walls leave a gap 0.1 m wide at x in (1.0, 1.1): a fine cell's centre fits, no cell
+    // of twice the size does.
+    const BoxesMap fine(
+        {Eigen::AlignedBox3d(Eigen::Vector3d(0.0, -1, 0), Eigen::Vector3d(1.0, 1, 3)),
+         Eigen::AlignedBox3d(Eigen::Vector3d(1.1, -1, 0), Eigen::Vector3d(2.0, 1, 3))});
+    const CoarseClearanceMap coarse(fine);
+    EXPECT_DOUBLE_EQ(coarse.resolution(), 0.2);
+    const Eigen::Vector3d in_gap(1.05, 0.0, 1.5);
+    EXPECT_TRUE(fine.is_free(in_gap));
+    EXPECT_FALSE(coarse.is_free(in_gap));
+    // Away from the walls both agree, and a box is free only when grown by a fine cell it is.
+    const Eigen::Vector3d open(3.0, 0.0, 1.5);
+    EXPECT_TRUE(coarse.is_free(open));
+    EXPECT_TRUE(coarse.is_box_free(
+        Eigen::AlignedBox3d(Eigen::Vector3d(2.15, -0.1, 1.0), Eigen::Vector3d(2.5, 0.1, 1.2))));
+    EXPECT_FALSE(coarse.is_box_free(
+        Eigen::AlignedBox3d(Eigen::Vector3d(2.05, -0.1, 1.0), Eigen::Vector3d(2.5, 0.1, 1.2))));
+}
+
+// The vehicle takes off inside a U of walls (closed towards the person, open behind), higher
+// than the altitude limit; the person stands 4.5 m ahead, beyond the closed end. The hybrid A*'s
+// 1.5 s horizon sees no way round, so plans stop at the wall. Returns the nearest horizontal
+// distance to the person over `seconds` and the guided plans committed.
+struct PocketRun {
+    double nearest = 1e9;
+    std::uint64_t guided_plans = 0;
+    double nearest_wall = 1e9;
+};
+
+PocketRun fly_out_of_a_pocket(const TrackerConfig& config, double seconds) {
+    Harness h(config);
+    const Eigen::Vector3d person(4.5, 0.0, 1.0);
+    h.target = [person](double) { return person; };
+    const std::vector<Eigen::AlignedBox3d> walls = {
+        Eigen::AlignedBox3d(Eigen::Vector3d(1.0, -1.6, 0.0), Eigen::Vector3d(1.2, 1.6, 3.0)),
+        Eigen::AlignedBox3d(Eigen::Vector3d(-2.5, 1.4, 0.0), Eigen::Vector3d(1.2, 1.6, 3.0)),
+        Eigen::AlignedBox3d(Eigen::Vector3d(-2.5, -1.6, 0.0), Eigen::Vector3d(1.2, -1.4, 3.0)),
+    };
+    for (const Eigen::AlignedBox3d& w : walls) h.add_wall(w);
+    start_tracking(h);
+    PocketRun run;
+    h.run(seconds, [&] {
+        const Eigen::Vector3d p = h.vehicle().position;
+        run.nearest = std::min(run.nearest, (person - p).head<2>().norm());
+        for (const Eigen::AlignedBox3d& w : walls)
+            run.nearest_wall = std::min(run.nearest_wall, w.exteriorDistance(p));
+    });
+    run.guided_plans = h.tracker().counters().guided_plans;
+    return run;
+}
+
+TEST(TrackerGuided, AVehicleStuckInAPocketFliesOutAlongTheGridPath) {
+    const PocketRun run = fly_out_of_a_pocket(test_config(), 20.0);
+    EXPECT_GT(run.guided_plans, 0u);
+    EXPECT_LT(run.nearest, 3.0) << "it got round the pocket to the person";
+    // The body (0.2 m) never touched a wall.
+    EXPECT_GT(run.nearest_wall, 0.2);
+}
+
+TEST(TrackerGuided, WithoutGuidanceTheSameVehicleStaysInThePocket) {
+    TrackerConfig config = test_config();
+    config.guide_distance_m = 0.0;
+    const PocketRun run = fly_out_of_a_pocket(config, 20.0);
+    EXPECT_EQ(run.guided_plans, 0u);
+    EXPECT_GT(run.nearest, 3.0);
+}
+
+}  // namespace
+}  // namespace kestrel::tracker::test
