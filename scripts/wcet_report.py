@@ -62,12 +62,14 @@ def main(results_path, out_path):
         if ir(b, "map") is not None and ir(b, "predict") is not None:
             out["sense"] = ("map + %d x predict" % DETECTIONS_PER_SENSE,
                             ir(b, "map") + DETECTIONS_PER_SENSE * ir(b, "predict"))
-        # A cycle either tracks or re-locates, never both. Its plans share one work budget
-        # (PlanningPipeline::begin_cycle): the stand-off and the retreat plan one hybrid A*
-        # budget and one back-end budget, the re-location's grid search and the repair's
-        # bridges one grid budget. Up to two corridors (the retreat plan; a failed join).
-        search = max(ir(b, "search_budget") or 0, ir(b, "grid_relocate") or 0)
-        out["plan"] = ("max(search_budget, grid_relocate) + 2 x corridor + backend",
+        # A cycle tracks, tracks guided along a grid path (stuck) or re-locates: one of the
+        # three. Its plans share one work budget (PlanningPipeline::begin_cycle): the
+        # stand-off and the retreat plan one hybrid A* budget and one back-end budget, the
+        # grid search (the re-location's with the repair's bridges, or the guided plan's) one
+        # grid budget. Up to two corridors (the retreat plan; a failed join).
+        search = max(ir(b, "search_budget") or 0, ir(b, "grid_relocate") or 0,
+                     ir(b, "grid_guided") or 0)
+        out["plan"] = ("max(search_budget, grid_relocate, grid_guided) + 2 x corridor + backend",
                        search + 2 * (ir(b, "corridor") or 0) + (ir(b, "backend") or 0))
         return out
 
@@ -91,9 +93,10 @@ def main(results_path, out_path):
     w("  or equal (map 128x128, rays 20000, nodes 8000, pieces 16, L-BFGS 64/8), so the counts at")
     w("  sitl capacities are used for rpi4 unscaled: an upper bound, not a measurement of the rpi4")
     w("  build.")
-    w("- The plan task is composed of its stages' worst cases: a cycle tracks or re-locates, and")
-    w("  every plan it tries shares one hybrid A*, one grid A* and one back-end budget, so the")
-    w("  worst cycle is one search or re-location, two corridors and one back-end call at its")
+    w("- The plan task is composed of its stages' worst cases: a cycle tracks, tracks guided along")
+    w("  a grid path (stuck far from the target) or re-locates, and every plan it tries shares one")
+    w("  hybrid A*, one grid A* and one back-end budget, so the worst cycle is one search, guided")
+    w("  grid search or re-location, two corridors and one back-end call at its")
     w("  budget. The safety checks of a cycle (the committed trajectory and a brake")
     w("  after it against the map, at most `tracker_safety_max_samples` samples) and the state")
     w("  machine are not in a fixture (see the margin).")
@@ -208,6 +211,7 @@ def main(results_path, out_path):
     units = [("map", "rays_cast", "rays per frame"),
              ("search_budget", "expansions", "search_max_expansions"),
              ("grid_relocate", "expansions", "search_grid_max_expansions"),
+             ("grid_guided", "expansions", "search_grid_max_expansions"),
              ("backend", "lbfgs_evaluations", "back-end evaluations of one call")]
     w("| stage | unit | " + " | ".join("per unit / fits on %s" % b["name"] for b in boards) + " |")
     w("|---|---|" + "---:|" * len(boards))

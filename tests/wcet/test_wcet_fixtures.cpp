@@ -96,10 +96,7 @@ TEST(WcetFixtures, SearchDeadEndExhaustsTheExpansionBudget) {
     EXPECT_LE(nodes.value, nodes.budget);
 }
 
-// No path out of the room: the search runs until its node pool or its expansion budget is
-// spent, and either stops it (whichever is smaller on the board).
-TEST(WcetFixtures, GridSearchInAClosedRoomSpendsItsPoolOrBudget) {
-    const FixtureReport r = run_fixture("grid_relocate");
+void expect_grid_spends_pool_or_budget(const FixtureReport& r) {
     expect_within_budgets(r);
     const WorkCounter expansions = r.counter("expansions");
     const WorkCounter nodes = r.counter("nodes_used");
@@ -110,6 +107,16 @@ TEST(WcetFixtures, GridSearchInAClosedRoomSpendsItsPoolOrBudget) {
         EXPECT_EQ(nodes.value, nodes.budget);
     }
     EXPECT_GT(r.counter("path_points").value, 1) << "a partial path towards the goal";
+}
+
+// No path out of the room: the search runs until its node pool or its expansion budget is
+// spent, and either stops it (whichever is smaller on the board). On the map's cells
+// (re-location) and on the coarse grid (guided plans).
+TEST(WcetFixtures, GridSearchInAClosedRoomSpendsItsPoolOrBudget) {
+    for (const char* fixture : {"grid_relocate", "grid_guided"}) {
+        SCOPED_TRACE(fixture);
+        expect_grid_spends_pool_or_budget(run_fixture(fixture));
+    }
 }
 
 TEST(WcetFixtures, CorridorFillsItsCubeCapacity) {
