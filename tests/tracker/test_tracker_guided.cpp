@@ -1,9 +1,11 @@
 // Guided plans: a vehicle stuck in a pocket of obstacles far from the person plans along a grid
-// path out of it, on a coarse grid of whole free cells so that a corridor can follow.
+// path out of it, on a coarse grid of whole free cells so that a corridor can follow; no heap.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <vector>
 
+#include "alloc_guard.hpp"
 #include "tracker/plan_checks.hpp"
 #include "tracker_harness.hpp"
 
@@ -76,12 +78,16 @@ PocketRun fly_out_of_a_pocket(const TrackerConfig& config, double seconds) {
     for (const Eigen::AlignedBox3d& w : walls) h.add_wall(w);
     start_tracking(h);
     PocketRun run;
-    h.run(seconds, [&] {
+    const std::function<void()> each_tick = [&] {
         const Eigen::Vector3d p = h.vehicle().position;
         run.nearest = std::min(run.nearest, (person - p).head<2>().norm());
         for (const Eigen::AlignedBox3d& w : walls)
             run.nearest_wall = std::min(run.nearest_wall, w.exteriorDistance(p));
-    });
+    };
+    {
+        kestrel::test::NoHeapScope guard("stuck, guided and tracking cycles");
+        h.run(seconds, each_tick);
+    }
     run.guided_plans = h.tracker().counters().guided_plans;
     return run;
 }
