@@ -196,6 +196,7 @@ def main(results_path, out_path):
     w("## Work budgets per board")
     w("")
     keys = ["map_pixel_skip", "search_max_expansions", "search_grid_max_expansions",
+            "tracker_guide_max_expansions",
             "backend_max_evaluations", "backend_max_call_evaluations", "tracker_replan_latency_s"]
     w("| parameter | " + " | ".join(b["name"] for b in boards) + " |")
     w("|---|" + "---|" * len(boards))
@@ -211,7 +212,7 @@ def main(results_path, out_path):
     units = [("map", "rays_cast", "rays per frame"),
              ("search_budget", "expansions", "search_max_expansions"),
              ("grid_relocate", "expansions", "search_grid_max_expansions"),
-             ("grid_guided", "expansions", "search_grid_max_expansions"),
+             ("grid_guided", "expansions", "tracker_guide_max_expansions"),
              ("backend", "lbfgs_evaluations", "back-end evaluations of one call")]
     w("| stage | unit | " + " | ".join("per unit / fits on %s" % b["name"] for b in boards) + " |")
     w("|---|---|" + "---:|" * len(boards))

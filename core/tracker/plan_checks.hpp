@@ -31,10 +31,11 @@ class FencedMap final : public map::OccupancyQuery {
     Eigen::AlignedBox3d fence_;
 };
 
-// The map seen on a grid twice as coarse, where a cell is free only when the whole cell is: a
-// grid path over it has a free cube of one fine cell's half width around every point, room
-// for a corridor to follow it through any gap it takes (a fine-grid path may thread a gap a
-// single cell wide that no corridor cube fits).
+// The map seen on a grid twice as coarse, where a point is free only when the cube reaching one
+// fine cell out from it on every side is: a grid path over it has that free cube round every
+// cell it visits, so a corridor can mostly follow it (a fine-grid path may thread a gap a single
+// cell wide that no corridor cube fits; a diagonal step between two coarse cells may still
+// pinch).
 class CoarseClearanceMap final : public map::OccupancyQuery {
   public:
     explicit CoarseClearanceMap(const map::OccupancyQuery& inner)

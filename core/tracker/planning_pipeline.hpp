@@ -89,11 +89,12 @@ class PlanningPipeline {
     // Only a grid path that reaches `goal` guides: a partial one ends at the expanded cell
     // nearest the goal, which is where a pocket traps the vehicle. The path's first
     // `lookahead_m` is flown, to rest at its end (the next cycles plan again from further on).
-    // guide_detour() is then the whole path's length over the straight distance.
+    // guide_detour() is then the whole path's length over the straight distance (else 1).
     PlanOutcome plan_guided(const map::OccupancyQuery& map, const traj::KinematicState& start,
                             const Eigen::Vector3d& goal, double lookahead_m, Trajectory& out,
                             CycleStatus& status) {
         const Timestamp t0 = now();
+        guide_detour_ = 1.0;
         search::GridCounters counters;
         const CoarseClearanceMap coarse(map);
         const auto budget =
@@ -105,8 +106,7 @@ class PlanningPipeline {
             status.front_us += (now() - t0).us();
             return PlanOutcome::kSearchFailed;
         }
-        guide_detour_ = corridor::PolylinePath(points_, 1.0).length() /
-                        std::max((goal - start.p).norm(), config_->map.resolution);
+        guide_detour_ = counters.length_m / std::max((goal - start.p).norm(), map.resolution());
         truncate_path(lookahead_m);
         const PlanOutcome corridor =
             build_corridor(map, corridor::PolylinePath(points_, config_->relocate_speed), status);

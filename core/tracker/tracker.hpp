@@ -197,6 +197,7 @@ class Tracker {
     PlanOutcome plan_towards_target(Timestamp now);
     PlanOutcome plan_relocation(Timestamp now);
     bool guidance_wanted(Timestamp now, const Eigen::Vector3d& target);
+    void stop_guiding();
     PlanOutcome injected_plan_failure();
     bool brake_from(Timestamp start);
     PlanOutcome commit_plan(PlanOutcome outcome, Timestamp start_time,

@@ -53,6 +53,9 @@ Status TrackerConfig::validate() const {
     if (!(relocate_timeout_s < hold_timeout_s)) return Status::kInvalidArgument;
     // The stand-off point itself must not be nearer the target than plans may come.
     if (standoff_distance_m < min_target_distance_m) return Status::kInvalidArgument;
+    // A vehicle holding the stand-off must not count as stuck far from the person.
+    if (guide_distance_m > 0.0 && !(guide_distance_m > standoff_distance_m))
+        return Status::kInvalidArgument;
     if (backend.max_speed > search.max_speed + 1.0e-9 ||
         backend.max_accel > search.max_accel + 1.0e-9) {
         return Status::kInvalidArgument;

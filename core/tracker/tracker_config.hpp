@@ -59,7 +59,8 @@ struct TrackerConfig {
 
     static TrackerConfig from_params(const Params& params);
     // kInvalidArgument for an empty fence, a take-off height outside it, timeouts out of order,
-    // or limits the planners disagree on (the back-end may not allow more than the search).
+    // a guide distance inside the stand-off, or limits the planners disagree on (the back-end
+    // may not allow more than the search).
     Status validate() const;
 };
 

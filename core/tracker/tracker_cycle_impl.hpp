@@ -263,8 +263,7 @@ void Tracker<Caps>::enter(TrackerState next, TransitionReason reason, Timestamp 
     last_reason_ = reason;
     status_.reason = reason;
     ++counters_.transitions;
-    stuck_anchor_valid_ = false;  // being stuck is judged within one state
-    guiding_ = false;
+    stop_guiding();  // being stuck is judged within one state
     switch (next) {
         case TrackerState::kTakeoff:
             climb_committed_ = false;

@@ -38,6 +38,7 @@ void Tracker<Caps>::on_vehicle_state(const hal::VehicleState& state) {
         hover_point_ += delta;
         takeoff_goal_ += delta;
         last_seen_ += delta;
+        stuck_anchor_ += delta;
         predictor_.restart();
         map_.init(config_.map, state.position);
         reset_seen_ = true;

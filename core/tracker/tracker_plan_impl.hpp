@@ -41,12 +41,11 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
                 outcome = PlanOutcome::kTooCloseToTarget;
             outcome = commit_plan(outcome, start_time, fenced);
             if (outcome == PlanOutcome::kCommitted) ++counters_.guided_plans;
-            // Guided until the way to the person is about straight (the hybrid A* finds
-            // that), or no grid path was found (it gets the next cycles).
+            // Guided until the way to the person is about straight (the hybrid A* finds that)
+            // or a guided plan fails: then the hybrid A* plans, and being stuck starts over.
             constexpr double kStraightEnough = 1.25;
-            if (status_.grid != search::GridStatus::kReached ||
-                pipeline_.guide_detour() < kStraightEnough)
-                guiding_ = false;
+            if (outcome != PlanOutcome::kCommitted || pipeline_.guide_detour() < kStraightEnough)
+                stop_guiding();
             return outcome;
         }
     }
@@ -128,6 +127,12 @@ bool Tracker<Caps>::guidance_wanted(Timestamp now, const Eigen::Vector3d& target
     if (!far) guiding_ = false;
     if (far && now - stuck_since_ >= Duration::from_seconds(config_.guide_stuck_s)) guiding_ = true;
     return guiding_;
+}
+
+template <typename Caps>
+void Tracker<Caps>::stop_guiding() {
+    guiding_ = false;
+    stuck_anchor_valid_ = false;
 }
 
 // inject_planner_failure(): the cycle ends as if the front end had found no path.

@@ -64,6 +64,8 @@ struct PocketRun {
     double nearest = 1e9;
     std::uint64_t guided_plans = 0;
     double nearest_wall = 1e9;
+    int cycles = 0;
+    int guided_cycles = 0;  // cycles that planned guided (committed or not)
 };
 
 PocketRun fly_out_of_a_pocket(const TrackerConfig& config, double seconds) {
@@ -78,7 +80,13 @@ PocketRun fly_out_of_a_pocket(const TrackerConfig& config, double seconds) {
     for (const Eigen::AlignedBox3d& w : walls) h.add_wall(w);
     start_tracking(h);
     PocketRun run;
+    std::uint64_t seen_cycles = h.tracker().counters().cycles;
     const std::function<void()> each_tick = [&] {
+        if (h.tracker().counters().cycles != seen_cycles) {
+            seen_cycles = h.tracker().counters().cycles;
+            ++run.cycles;
+            run.guided_cycles += h.tracker().status().guided ? 1 : 0;
+        }
         const Eigen::Vector3d p = h.vehicle().position;
         run.nearest = std::min(run.nearest, (person - p).head<2>().norm());
         for (const Eigen::AlignedBox3d& w : walls)
@@ -92,6 +100,13 @@ PocketRun fly_out_of_a_pocket(const TrackerConfig& config, double seconds) {
     return run;
 }
 
+// 20 s in the pocket with the test configuration changed by `change`.
+PocketRun fly_out_of_a_pocket_with(const std::function<void(TrackerConfig&)>& change) {
+    TrackerConfig config = test_config();
+    change(config);
+    return fly_out_of_a_pocket(config, 20.0);
+}
+
 TEST(TrackerGuided, AVehicleStuckInAPocketFliesOutAlongTheGridPath) {
     const PocketRun run = fly_out_of_a_pocket(test_config(), 20.0);
     EXPECT_GT(run.guided_plans, 0u);
@@ -101,11 +116,30 @@ TEST(TrackerGuided, AVehicleStuckInAPocketFliesOutAlongTheGridPath) {
 }
 
 TEST(TrackerGuided, WithoutGuidanceTheSameVehicleStaysInThePocket) {
-    TrackerConfig config = test_config();
-    config.guide_distance_m = 0.0;
-    const PocketRun run = fly_out_of_a_pocket(config, 20.0);
+    const PocketRun run =
+        fly_out_of_a_pocket_with([](TrackerConfig& c) { c.guide_distance_m = 0; });
     EXPECT_EQ(run.guided_plans, 0u);
     EXPECT_GT(run.nearest, 3.0);
+}
+
+// A guided plan that fails (here: a grid budget too small to leave the pocket) hands the
+// cycles back to the hybrid A*, and being stuck must build up again before the next try.
+TEST(TrackerGuided, AFailedGuidedPlanHandsBackToTheHybridSearch) {
+    const PocketRun run =
+        fly_out_of_a_pocket_with([](TrackerConfig& c) { c.guide_max_expansions = 1; });
+    EXPECT_EQ(run.guided_plans, 0u);
+    EXPECT_GT(run.guided_cycles, 0) << "it was stuck and tried";
+    // At most one try per stuck time (1.5 s at 20 Hz: 1 cycle in 30).
+    EXPECT_LT(run.guided_cycles * 10, run.cycles);
+}
+
+TEST(TrackerGuided, AGuideDistanceInsideTheStandoffIsRejected) {
+    TrackerConfig config = test_config();
+    EXPECT_EQ(config.validate(), Status::kOk);
+    config.guide_distance_m = 0.5 * config.standoff_distance_m;  // holding it would be "stuck"
+    EXPECT_EQ(config.validate(), Status::kInvalidArgument);
+    config.guide_distance_m = 0.0;  // never guided
+    EXPECT_EQ(config.validate(), Status::kOk);
 }
 
 }  // namespace
