@@ -89,24 +89,21 @@ class PlanningPipeline {
     // Only a grid path that reaches `goal` guides: a partial one ends at the expanded cell
     // nearest the goal, which is where a pocket traps the vehicle. The path's first
     // `lookahead_m` is flown, to rest at its end (the next cycles plan again from further on).
-    // guide_detour() is then the whole path's length over the straight distance (else 1).
+    // `detour` is then the whole path's length over the straight distance (else 1).
     PlanOutcome plan_guided(const map::OccupancyQuery& map, const traj::KinematicState& start,
                             const Eigen::Vector3d& goal, double lookahead_m, Trajectory& out,
-                            CycleStatus& status) {
+                            CycleStatus& status, double& detour) {
         const Timestamp t0 = now();
-        guide_detour_ = 1.0;
-        search::GridCounters counters;
+        detour = 1.0;
         const CoarseClearanceMap coarse(map);
-        const auto budget =
-            std::min(grid_left_, static_cast<std::uint32_t>(config_->guide_max_expansions));
-        status.grid = grid_.find_path(coarse, start.p, goal, points_, counters, budget);
-        grid_left_ -= std::min(grid_left_, counters.expansions);
-        status.expansions = counters.expansions;
+        const search::GridCounters counters =
+            find_grid_path(coarse, start.p, goal,
+                           static_cast<std::uint32_t>(config_->guide_max_expansions), status);
         if (status.grid != search::GridStatus::kReached || points_.size() < 2) {
             status.front_us += (now() - t0).us();
             return PlanOutcome::kSearchFailed;
         }
-        guide_detour_ = counters.length_m / std::max((goal - start.p).norm(), map.resolution());
+        detour = counters.length_m / std::max((goal - start.p).norm(), map.resolution());
         truncate_path(lookahead_m);
         const PlanOutcome corridor =
             build_corridor(map, corridor::PolylinePath(points_, config_->relocate_speed), status);
@@ -123,10 +120,7 @@ class PlanningPipeline {
                                 const Eigen::Vector3d& end_velocity, Trajectory& out,
                                 CycleStatus& status) {
         const Timestamp t0 = now();
-        search::GridCounters counters;
-        status.grid = grid_.find_path(map, start.p, goal, points_, counters, grid_left_);
-        grid_left_ -= std::min(grid_left_, counters.expansions);
-        status.expansions = counters.expansions;
+        (void)find_grid_path(map, start.p, goal, grid_left_, status);
         if (points_.size() < 2 || status.grid == search::GridStatus::kStartOccupied ||
             status.grid == search::GridStatus::kInvalidInput) {
             status.front_us += (now() - t0).us();
@@ -162,7 +156,6 @@ class PlanningPipeline {
         return optimize(map, start, end, out, status);
     }
 
-    double guide_detour() const { return guide_detour_; }
     const search::SearchResult& last_search() const { return result_; }
     const IVector<Eigen::AlignedBox3d>& last_corridor() const { return corridor_.cubes; }
 
@@ -191,6 +184,18 @@ class PlanningPipeline {
         status.backend_iterations = r.iterations;
         status.pieces = r.pieces;
         return r.ok() ? PlanOutcome::kCommitted : PlanOutcome::kBackendFailed;
+    }
+
+    // The grid A* into points_ with at most `limit` of what is left of the cycle's grid budget.
+    search::GridCounters find_grid_path(const map::OccupancyQuery& map, const Eigen::Vector3d& from,
+                                        const Eigen::Vector3d& to, std::uint32_t limit,
+                                        CycleStatus& status) {
+        search::GridCounters counters;
+        status.grid =
+            grid_.find_path(map, from, to, points_, counters, std::min(grid_left_, limit));
+        grid_left_ -= std::min(grid_left_, counters.expansions);
+        status.expansions = counters.expansions;
+        return counters;
     }
 
     // Cuts points_ at `length` along it (an interpolated last point).
@@ -231,7 +236,6 @@ class PlanningPipeline {
     std::uint32_t search_left_ = 0;
     std::uint32_t grid_left_ = 0;
     int evaluations_left_ = 0;
-    double guide_detour_ = 1.0;
     search::SearchResult result_;
     StaticVector<Eigen::Vector3d, Caps::kPathPoints> points_;
     StaticVector<Eigen::Vector3d, Caps::kPathPoints> scratch_;

@@ -30,8 +30,9 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
         // grid search or one hybrid A*, never both (the plan task's worst case); only a start
         // too near an obstacle for the coarse grid leaves the cycle to the hybrid A*.
         const StandoffFuture goal(prediction, start_time, start.p, standoff, fence());
+        double detour = 1.0;
         outcome = pipeline_.plan_guided(fenced, start, goal.position_at(0.0),
-                                        config_.guide_lookahead_m, candidate_, status_);
+                                        config_.guide_lookahead_m, candidate_, status_, detour);
         if (status_.grid != search::GridStatus::kStartOccupied) {
             status_.guided = true;
             if (status_.corridor == corridor::CorridorStatus::kStartBlocked)
@@ -44,8 +45,7 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
             // Guided until the way to the person is about straight (the hybrid A* finds that)
             // or a guided plan fails: then the hybrid A* plans, and being stuck starts over.
             constexpr double kStraightEnough = 1.25;
-            if (outcome != PlanOutcome::kCommitted || pipeline_.guide_detour() < kStraightEnough)
-                stop_guiding();
+            if (outcome != PlanOutcome::kCommitted || detour < kStraightEnough) stop_guiding();
             return outcome;
         }
     }
