@@ -66,6 +66,27 @@ TEST(TrackerStates, LostBrieflyRelocatesAndReturnsToTracking) {
     EXPECT_EQ(h.tracker().state(), TrackerState::kTracking);
 }
 
+// Re-locating flies to where the target was last seen; unless told to end there at rest, it
+// arrives moving on with the target's predicted velocity (walking at 1 m/s along x here).
+TEST(TrackerStates, RelocatingArrivesAtRestOrMovingOnWithTheTarget) {
+    for (const bool at_rest : {true, false}) {
+        TrackerConfig config = test_config();
+        config.relocate_end_at_rest = at_rest;
+        Harness h(config);
+        take_off_and_track(h, 3.0);
+        h.detections_on = false;
+        h.run(0.7);
+        ASSERT_EQ(h.tracker().state(), TrackerState::kRelocating);
+        const Eigen::Vector3d end = h.tracker().committed().planned_end_state().v;
+        if (at_rest) {
+            EXPECT_LT(end.norm(), 1e-6);
+        } else {
+            EXPECT_NEAR(end.x(), 1.0, 0.3);
+            EXPECT_NEAR(end.y(), 0.0, 0.3);
+        }
+    }
+}
+
 TEST(TrackerStates, LostLongHoldsAndStops) {
     Harness h;
     take_off_and_track(h, 3.0);
