@@ -77,12 +77,12 @@ TEST(TrackerStates, RelocatingArrivesAtRestOrMovingOnWithTheTarget) {
         h.detections_on = false;
         h.run(0.7);
         ASSERT_EQ(h.tracker().state(), TrackerState::kRelocating);
-        const Eigen::Vector3d end = h.tracker().committed().planned_end_state().v;
+        const Eigen::Vector3d end_velocity = h.tracker().committed().planned_end_state().v;
         if (at_rest) {
-            EXPECT_LT(end.norm(), 1e-6);
+            EXPECT_LT(end_velocity.norm(), 1e-6);
         } else {
-            EXPECT_NEAR(end.x(), 1.0, 0.3);
-            EXPECT_NEAR(end.y(), 0.0, 0.3);
+            EXPECT_NEAR(end_velocity.x(), 1.0, 0.3);
+            EXPECT_NEAR(end_velocity.y(), 0.0, 0.3);
         }
     }
 }
