@@ -103,12 +103,14 @@ map::IntegrationReport Tracker<Caps>::on_depth_frame(map::DepthFrame& frame) {
     }
     frame.body.position = pose.value().position;
     frame.body.orientation = pose.value().orientation;
-    // The person is masked out of the map wherever the prediction puts them, and before the
-    // predictor has a fit at the latest detection.
+    // The person is masked out of the map where the prediction puts them (at the latest
+    // detection before the predictor has a fit there), but only while they are seen: a lost
+    // person's predicted box is where re-location flies to, and anything inside it would stay
+    // unmapped while the vehicle flies into it (a trunk hit at 2.4 m/s in a hard mission).
     const predict::TargetPrediction& prediction = current_prediction();
     const bool recently_seen =
         have_detection_ && (frame.stamp - last_detection_).seconds() <= config_.relocate_timeout_s;
-    frame.target.enabled = prediction.has_value() || recently_seen;
+    frame.target.enabled = recently_seen;
     if (prediction.has_value()) {
         const Timestamp t = prediction.clamp_time(frame.stamp);
         frame.target.center = prediction.position(t);

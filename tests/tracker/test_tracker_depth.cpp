@@ -1,8 +1,10 @@
 // Depth frames into the tracker's map: during take-off a frame waits until there is a target to
 // mask (the person standing in front of a vehicle on the ground is not seen by the target
-// cameras, which look up at them, but their legs are in the depth image).
+// cameras, which look up at them, but their legs are in the depth image); once the person is
+// lost, nothing is masked where the prediction puts them.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "tracker_harness.hpp"
@@ -10,9 +12,10 @@
 namespace kestrel::tracker::test {
 namespace {
 
-// A 16 x 12 image of a wall 1.5 m ahead of a camera looking along the body's x axis.
+// A 16 x 12 image of a wall 1.5 m (or `mm`) ahead of a camera looking along the body's x axis.
 struct WallFrame {
-    std::vector<std::uint16_t> depth = std::vector<std::uint16_t>(16 * 12, 1500);
+    explicit WallFrame(std::uint16_t mm = 1500) : depth(16 * 12, mm) {}
+    std::vector<std::uint16_t> depth;
     map::DepthFrame frame(Timestamp stamp) const {
         map::DepthFrame f;
         f.stamp = stamp;
@@ -80,6 +83,40 @@ TEST(TrackerDepth, TakingOffWithoutATargetDefersFramesThenIntegratesThem) {
     }
     EXPECT_EQ(h.tracker().counters().depth_frames_deferred, 3u);
     EXPECT_EQ(h.tracker().counters().depth_frames, integrated + 3u);
+}
+
+// Along the body's x axis to where the prediction puts the person now.
+std::uint16_t depth_to_predicted_person(Harness& h) {
+    const Tracker<SmallCapacities>& t = h.tracker();
+    const predict::TargetPrediction& prediction = t.current_prediction();
+    const Eigen::Vector3d person = prediction.position(prediction.clamp_time(t.vehicle().stamp));
+    const Eigen::Vector3d body_x = t.vehicle().orientation * Eigen::Vector3d::UnitX();
+    return static_cast<std::uint16_t>(
+        std::lround(1000.0 * (person - t.vehicle().position).dot(body_x)));
+}
+
+TEST(TrackerDepth, ALostPersonsPredictedBoxMasksNothing) {
+    Harness h;
+    start_tracking(h);
+    // Seen: the readings on the person are masked.
+    const WallFrame seen(depth_to_predicted_person(h));
+    map::DepthFrame f = seen.frame(h.tracker().vehicle().stamp);
+    const map::IntegrationReport masked = h.tracker().on_depth_frame(f);
+    ASSERT_EQ(masked.status, Status::kOk);
+    EXPECT_GT(masked.readings_masked, 0u);
+
+    // Lost (re-locating towards the prediction): whatever the depth camera sees where the
+    // prediction puts the person is mapped, so the vehicle cannot fly into it unseen.
+    h.detections_on = false;
+    h.run(h.tracker().config().relocate_timeout_s + 0.2);
+    ASSERT_EQ(h.tracker().state(), TrackerState::kRelocating);
+    ASSERT_TRUE(h.tracker().current_prediction().has_value());
+    const WallFrame lost(depth_to_predicted_person(h));
+    f = lost.frame(h.tracker().vehicle().stamp);
+    const map::IntegrationReport unmasked = h.tracker().on_depth_frame(f);
+    ASSERT_EQ(unmasked.status, Status::kOk);
+    EXPECT_EQ(unmasked.readings_masked, 0u);
+    EXPECT_GT(unmasked.readings_hit, 0u);
 }
 
 }  // namespace
