@@ -13,6 +13,7 @@ BackendConfig BackendConfig::from_params(const Params& params) {
     c.speed_penalty_weight = params.backend_speed_penalty_weight;
     c.accel_penalty_weight = params.backend_accel_penalty_weight;
     c.penalty_limit_scale = params.backend_penalty_limit_scale;
+    c.path_guess = params.backend_path_guess;
     c.corridor_penalty_weight = params.backend_corridor_penalty_weight;
     c.corridor_margin_m = params.backend_corridor_margin_m;
     c.samples_per_piece = params.backend_samples_per_piece;

@@ -18,6 +18,7 @@ struct BackendConfig {
     double corridor_penalty_weight = 1.0e5;
     double corridor_margin_m = 0.02;
     int samples_per_piece = 8;
+    bool path_guess = true;  // also start from the front end's path and timing, when given
     double initial_speed_fraction = 0.5;
     int max_iterations = 40;
     int max_evaluations = 200;

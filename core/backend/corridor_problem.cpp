@@ -18,8 +18,8 @@ Eigen::Vector3d clamp_inside(const Eigen::Vector3d& p, const Eigen::AlignedBox3d
 
 // Gauss-Seidel sweeps of the initial guess's taut string.
 constexpr int kTautStringSweeps = 8;
-// Samples of the Hermite initial guess's curve.
-constexpr int kHermiteSamples = 64;
+// Samples of the curve an initial guess follows (Hermite or the front end's path).
+constexpr int kCurveSamples = 64;
 // Smallest duration the initial guess gives a piece (a zero-length piece still needs time).
 constexpr double kMinInitialDuration = 0.05;
 
@@ -110,13 +110,51 @@ void initial_guess(const BackendConfig& config, const IVector<Eigen::AlignedBox3
     durations_from_speed_profile(config, start, end, layout);
 }
 
+namespace {
+
+// One piece per cube; each waypoint where the timed curve c(u), u in [0, 1] over `total`
+// seconds, passes its overlap (the middle of the run of samples nearest it, searching forward
+// from the previous waypoint's sample), each duration the curve's time between them.
+template <typename Curve>
+void guess_along_curve(const IVector<Eigen::AlignedBox3d>& corridor, const Curve& curve,
+                       double total, PieceLayout& layout) {
+    const std::size_t m = corridor.size();
+    layout.pieces = m;
+    for (std::size_t i = 0; i < m; ++i) layout.boxes[i] = corridor[i];
+    double previous_s = 0.0;
+    int first = 0;
+    for (std::size_t i = 0; i + 1 < m; ++i) {
+        const Eigen::AlignedBox3d overlap = corridor[i].intersection(corridor[i + 1]);
+        double best_distance = std::numeric_limits<double>::infinity();
+        int best_first = first;
+        int best_last = first;
+        for (int k = first; k <= kCurveSamples; ++k) {
+            const double u = static_cast<double>(k) / kCurveSamples;
+            const double distance = overlap.exteriorDistance(curve(u));
+            if (distance < best_distance) {
+                best_distance = distance;
+                best_first = k;
+                best_last = k;
+            } else if (distance == best_distance && best_last == k - 1) {
+                best_last = k;
+            }
+        }
+        const int k = (best_first + best_last) / 2;
+        const double u = static_cast<double>(k) / kCurveSamples;
+        layout.waypoints[i] = clamp_inside(curve(u), overlap);
+        layout.durations[i] = std::max(kMinInitialDuration, (u - previous_s) * total);
+        previous_s = u;
+        first = k;
+    }
+    layout.durations[m - 1] = std::max(kMinInitialDuration, (1.0 - previous_s) * total);
+}
+
+}  // namespace
+
 void hermite_initial_guess(const BackendConfig& config,
                            const IVector<Eigen::AlignedBox3d>& corridor,
                            const traj::KinematicState& start, const traj::KinematicState& end,
                            PieceLayout& layout) {
-    const std::size_t m = corridor.size();
-    layout.pieces = m;
-    for (std::size_t i = 0; i < m; ++i) layout.boxes[i] = corridor[i];
     const double speed = std::max(config.initial_speed_fraction * config.max_speed,
                                   0.5 * (start.v.norm() + end.v.norm()));
     const double total = std::max(kMinInitialDuration, (end.p - start.p).norm() / speed);
@@ -129,34 +167,14 @@ void hermite_initial_guess(const BackendConfig& config,
         return (2.0 * u3 - 3.0 * u2 + 1.0) * start.p + (u3 - 2.0 * u2 + u) * m0 +
                (-2.0 * u3 + 3.0 * u2) * end.p + (u3 - u2) * m1;
     };
-    // Each waypoint: the curve's sample nearest its overlap (the middle of the run of samples
-    // inside it), searching forward from the previous waypoint's sample.
-    double previous_s = 0.0;
-    int first = 0;
-    for (std::size_t i = 0; i + 1 < m; ++i) {
-        const Eigen::AlignedBox3d overlap = corridor[i].intersection(corridor[i + 1]);
-        double best_distance = std::numeric_limits<double>::infinity();
-        int best_first = first;
-        int best_last = first;
-        for (int k = first; k <= kHermiteSamples; ++k) {
-            const double u = static_cast<double>(k) / kHermiteSamples;
-            const double distance = overlap.exteriorDistance(curve(u));
-            if (distance < best_distance) {
-                best_distance = distance;
-                best_first = k;
-                best_last = k;
-            } else if (distance == best_distance && best_last == k - 1) {
-                best_last = k;
-            }
-        }
-        const int k = (best_first + best_last) / 2;
-        const double u = static_cast<double>(k) / kHermiteSamples;
-        layout.waypoints[i] = clamp_inside(curve(u), overlap);
-        layout.durations[i] = std::max(kMinInitialDuration, (u - previous_s) * total);
-        previous_s = u;
-        first = k;
-    }
-    layout.durations[m - 1] = std::max(kMinInitialDuration, (1.0 - previous_s) * total);
+    guess_along_curve(corridor, curve, total, layout);
+}
+
+void path_initial_guess(const IVector<Eigen::AlignedBox3d>& corridor,
+                        const corridor::PathCurve& path, PieceLayout& layout) {
+    const double total = std::max(kMinInitialDuration, path.duration());
+    guess_along_curve(
+        corridor, [&](double u) { return path.position(u * path.duration()); }, total, layout);
 }
 
 std::size_t mark_pieces_to_split(const traj::TrajectoryView& trajectory,

@@ -11,6 +11,7 @@
 #include "backend/backend_status.hpp"
 #include "backend/minimum_jerk.hpp"
 #include "base/static_vector.hpp"
+#include "corridor/path_curve.hpp"
 #include "traj/kinematic_state.hpp"
 #include "traj/polynomial_piece.hpp"
 
@@ -52,6 +53,12 @@ void hermite_initial_guess(const BackendConfig& config,
                            const IVector<Eigen::AlignedBox3d>& corridor,
                            const traj::KinematicState& start, const traj::KinematicState& end,
                            PieceLayout& layout);
+
+// The guess that keeps the front end's timing: waypoints where `path` (a timed, dynamically
+// feasible path from the start state to the end state, such as the kinodynamic search's)
+// passes each overlap, durations from its time.
+void path_initial_guess(const IVector<Eigen::AlignedBox3d>& corridor,
+                        const corridor::PathCurve& path, PieceLayout& layout);
 
 // Samples each piece of `trajectory` (whose pieces match `layout`) and flags those leaving their
 // cube or exceeding v_max / a_max. Returns the number flagged; `samples` counts the work.

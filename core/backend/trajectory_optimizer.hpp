@@ -2,8 +2,10 @@
 // and start / end states to a validated minimum-jerk-like trajectory, or a failure status.
 //
 //   1. one piece per cube; two initial guesses (taut string through the overlaps, Hermite curve
-//      between the boundary states), each at its best duration scale, the cheaper kept
-//      (the start decides the answer under a fixed budget);
+//      between the boundary states), and a third along the front end's timed path when the
+//      caller gives one, each at its best duration scale, the cheapest kept (the start decides
+//      the answer under a fixed budget: the geometric guesses know nothing of the timing an end
+//      velocity needs, and from them a runner-chasing plan was seen to turn back on itself);
 //   2. L-BFGS on J_S + J_F + J_D (spatial_temporal_cost.hpp), a fixed budget per round;
 //   3. validate (trajectory_validator.hpp) against the caller's whole corridor; if rejected,
 //      split pieces that leave their cube or break v_max / a_max and re-optimize from the
@@ -36,6 +38,7 @@
 #include "backend/spatial_temporal_cost.hpp"
 #include "backend/trajectory_validator.hpp"
 #include "base/static_vector.hpp"
+#include "corridor/path_curve.hpp"
 #include "map/occupancy_query.hpp"
 #include "optim/lbfgs.hpp"
 #include "traj/piecewise_trajectory.hpp"
@@ -68,12 +71,14 @@ class TrajectoryOptimizer {
         return traj::TrajectoryView(pieces_.data(), candidate_pieces_);
     }
 
-    // `out` is cleared, and filled only when the result is kValidated.
+    // `out` is cleared, and filled only when the result is kValidated. `timed_path`, when given
+    // (and config.path_guess), runs from `start` to `end` in the time the front end gave it.
     BackendResult optimize(const BackendConfig& config, const map::OccupancyQuery& map,
                            const IVector<Eigen::AlignedBox3d>& corridor,
                            const traj::KinematicState& start, const traj::KinematicState& end,
-                           Trajectory& out) {
+                           Trajectory& out, const corridor::PathCurve* timed_path = nullptr) {
         out.clear();
+        timed_path_ = config.path_guess ? timed_path : nullptr;
         candidate_pieces_ = 0;
         BackendResult result;
         result.bad_input = check_inputs(config, corridor, start, end, MaxPieces);
@@ -132,12 +137,13 @@ class TrajectoryOptimizer {
     }
 
     // Duration-scale steps of scale_initial_durations(), and so the cost evaluations of
-    // choose_initial_guess() at most: two guesses, each scanned from scale 1 up, or one step up
-    // and then down.
+    // choose_initial_guess() at most: three guesses, each scanned from scale 1 up, or one step
+    // up and then down.
     static constexpr int kMaxScaleUp = 10;
     static constexpr int kMaxScaleDown = 4;
+    static constexpr int kInitialGuesses = 3;
     static constexpr int kInitialGuessMaxEvaluations =
-        2 * (1 + (kMaxScaleUp > 1 + kMaxScaleDown ? kMaxScaleUp : 1 + kMaxScaleDown));
+        kInitialGuesses * (1 + (kMaxScaleUp > 1 + kMaxScaleDown ? kMaxScaleUp : 1 + kMaxScaleDown));
 
   private:
     static bool is_limit_failure(ValidationFailure failure) {
@@ -224,8 +230,8 @@ class TrajectoryOptimizer {
 
     // Under a fixed budget the start decides the answer: of the initial durations times
     // 2^(k/2), k = -4..4, keep those of least cost (one evaluation each).
-    // Two initial guesses (taut string, Hermite curve), each at its best duration scale; the
-    // one of least cost is left in `layout`.
+    // The initial guesses (taut string, Hermite curve, the front end's path when given), each at
+    // its best duration scale; the one of least cost is left in `layout`.
     void choose_initial_guess(const BackendConfig& config,
                               const IVector<Eigen::AlignedBox3d>& corridor,
                               const traj::KinematicState& start, const traj::KinematicState& end,
@@ -237,9 +243,20 @@ class TrajectoryOptimizer {
             saved_waypoints_[i] = layout.waypoints[i];
             saved_durations_[i] = layout.durations[i];
         }
+        double best_cost = string_cost;
         hermite_initial_guess(config, corridor, start, end, layout);
         const double hermite_cost = scale_initial_durations(cost, layout, evaluations);
-        if (hermite_cost <= string_cost) return;
+        if (hermite_cost <= best_cost) {
+            best_cost = hermite_cost;
+            for (std::size_t i = 0; i < layout.pieces; ++i) {
+                saved_waypoints_[i] = layout.waypoints[i];
+                saved_durations_[i] = layout.durations[i];
+            }
+        }
+        if (timed_path_ != nullptr) {
+            path_initial_guess(corridor, *timed_path_, layout);
+            if (scale_initial_durations(cost, layout, evaluations) < best_cost) return;
+        }
         for (std::size_t i = 0; i < layout.pieces; ++i) {
             layout.waypoints[i] = saved_waypoints_[i];
             layout.durations[i] = saved_durations_[i];
@@ -288,6 +305,7 @@ class TrajectoryOptimizer {
         return true;
     }
 
+    const corridor::PathCurve* timed_path_ = nullptr;  // this call's front-end path, if any
     MinimumJerkStorage<MaxPieces> jerk_storage_;
     MinimumJerk solver_;
     Lbfgs lbfgs_;

@@ -17,6 +17,8 @@
       "the corridor penalty acts on each cube shrunk by this (at most a quarter side)")            \
     X(int, backend_samples_per_piece, 8, 1, 64,                                                    \
       "K: penalty samples per piece (K + 1 points, trapezoid weights)")                            \
+    X(bool, backend_path_guess, true, false, true,                                                 \
+      "a tracking plan also starts from the front end's own path and timing (a third guess)")      \
     X(double, backend_initial_speed_fraction, 0.5, 0.05, 1.0,                                      \
       "initial durations: waypoint distance / (this * v_max)")                                     \
     X(int, backend_max_iterations, 40, 1, 100000, "L-BFGS iteration budget per round")             \

@@ -83,7 +83,7 @@ class PlanningPipeline {
         traj::KinematicState end;
         end.p = result_.end_state.position;
         end.v = result_.end_state.velocity;
-        return optimize(map, start, end, out, status);
+        return optimize(map, start, end, out, status, &result_.path);
     }
 
     // Only a grid path that reaches `goal` guides: a partial one ends at the expanded cell
@@ -171,12 +171,13 @@ class PlanningPipeline {
     }
 
     PlanOutcome optimize(const map::OccupancyQuery& map, const traj::KinematicState& start,
-                         const traj::KinematicState& end, Trajectory& out, CycleStatus& status) {
+                         const traj::KinematicState& end, Trajectory& out, CycleStatus& status,
+                         const corridor::PathCurve* timed_path = nullptr) {
         const Timestamp t0 = now();
         backend::BackendConfig budgeted = config_->backend;
         budgeted.max_call_evaluations = evaluations_left_;
         const backend::BackendResult r =
-            optimizer_.optimize(budgeted, map, corridor_.cubes, start, end, out);
+            optimizer_.optimize(budgeted, map, corridor_.cubes, start, end, out, timed_path);
         evaluations_left_ -= std::min(evaluations_left_, r.evaluations);
         status.back_us += (now() - t0).us();
         status.backend = r.status;
