@@ -78,7 +78,7 @@ class TrajectoryOptimizer {
                            const traj::KinematicState& start, const traj::KinematicState& end,
                            Trajectory& out, const corridor::PathCurve* timed_path = nullptr) {
         out.clear();
-        timed_path_ = config.path_guess ? timed_path : nullptr;
+        const corridor::PathCurve* path_guess = config.path_guess ? timed_path : nullptr;
         candidate_pieces_ = 0;
         BackendResult result;
         result.bad_input = check_inputs(config, corridor, start, end, MaxPieces);
@@ -99,8 +99,8 @@ class TrajectoryOptimizer {
             }
             const IVector<Eigen::AlignedBox3d>& cubes = attempt == 0 ? corridor : trimmed_;
             const bool recovery_left = attempt < config.recovery_attempts;
-            if (!run_attempt(config, gain, map, cubes, corridor, start, end, recovery_left, layout,
-                             result, report)) {
+            if (!run_attempt(config, gain, map, cubes, corridor, start, end, path_guess,
+                             recovery_left, layout, result, report)) {
                 result.status = BackendStatus::kSolveFailed;
                 return result;
             }
@@ -159,14 +159,15 @@ class TrajectoryOptimizer {
 
     // One attempt from a fresh initial guess with a piece per cube of `cubes`: L-BFGS, validate
     // against the caller's whole `corridor`, split and re-optimize for at most split_rounds
-    // rounds. The speed and acceleration penalties are scaled by `penalty_gain`. False when the
+    // rounds. The speed and acceleration penalties are scaled by `penalty_gain`; `path_guess`
+    // (may be null) is the front end's timed path for the third initial guess. False when the
     // solve breaks down numerically.
     bool run_attempt(const BackendConfig& config, double penalty_gain,
                      const map::OccupancyQuery& map, const IVector<Eigen::AlignedBox3d>& cubes,
                      const IVector<Eigen::AlignedBox3d>& corridor,
                      const traj::KinematicState& start, const traj::KinematicState& end,
-                     bool recovery_left, PieceLayout& layout, BackendResult& result,
-                     ValidationReport& report) {
+                     const corridor::PathCurve* path_guess, bool recovery_left, PieceLayout& layout,
+                     BackendResult& result, ValidationReport& report) {
         CostWeights weights;
         weights.time = config.time_weight;
         weights.barrier = config.barrier_weight;
@@ -187,7 +188,8 @@ class TrajectoryOptimizer {
             return cost.evaluate(x.data(), gradient.data());
         };
 
-        choose_initial_guess(config, cubes, start, end, cost, layout, result.evaluations);
+        choose_initial_guess(config, cubes, start, end, path_guess, cost, layout,
+                             result.evaluations);
         for (int round = 0;; ++round) {
             // The call's evaluation budget bounds all rounds and attempts together; the first
             // round always runs (at least one evaluation), so there is a candidate to validate.
@@ -230,33 +232,38 @@ class TrajectoryOptimizer {
 
     // Under a fixed budget the start decides the answer: of the initial durations times
     // 2^(k/2), k = -4..4, keep those of least cost (one evaluation each).
-    // The initial guesses (taut string, Hermite curve, the front end's path when given), each at
-    // its best duration scale; the one of least cost is left in `layout`.
+    // The initial guesses (taut string, Hermite curve, `path_guess` when not null), each at its
+    // best duration scale; the one of least cost is left in `layout`.
     void choose_initial_guess(const BackendConfig& config,
                               const IVector<Eigen::AlignedBox3d>& corridor,
                               const traj::KinematicState& start, const traj::KinematicState& end,
-                              SpatialTemporalCost& cost, PieceLayout& layout, int& evaluations) {
+                              const corridor::PathCurve* path_guess, SpatialTemporalCost& cost,
+                              PieceLayout& layout, int& evaluations) {
         initial_guess(config, corridor, start, end, layout);
         cost.set_problem(start, end, boxes_.data(), layout.pieces);
-        const double string_cost = scale_initial_durations(cost, layout, evaluations);
+        double best_cost = scale_initial_durations(cost, layout, evaluations);
+        keep_guess(layout);
+        hermite_initial_guess(config, corridor, start, end, layout);
+        const double hermite_cost = scale_initial_durations(cost, layout, evaluations);
+        if (hermite_cost <= best_cost) {
+            if (path_guess == nullptr) return;
+            best_cost = hermite_cost;
+            keep_guess(layout);
+        }
+        if (path_guess != nullptr) {
+            path_initial_guess(corridor, *path_guess, layout);
+            if (scale_initial_durations(cost, layout, evaluations) < best_cost) return;
+        }
+        restore_guess(layout);
+    }
+    // The best guess so far, while another is tried in `layout`.
+    void keep_guess(const PieceLayout& layout) {
         for (std::size_t i = 0; i < layout.pieces; ++i) {
             saved_waypoints_[i] = layout.waypoints[i];
             saved_durations_[i] = layout.durations[i];
         }
-        double best_cost = string_cost;
-        hermite_initial_guess(config, corridor, start, end, layout);
-        const double hermite_cost = scale_initial_durations(cost, layout, evaluations);
-        if (hermite_cost <= best_cost) {
-            best_cost = hermite_cost;
-            for (std::size_t i = 0; i < layout.pieces; ++i) {
-                saved_waypoints_[i] = layout.waypoints[i];
-                saved_durations_[i] = layout.durations[i];
-            }
-        }
-        if (timed_path_ != nullptr) {
-            path_initial_guess(corridor, *timed_path_, layout);
-            if (scale_initial_durations(cost, layout, evaluations) < best_cost) return;
-        }
+    }
+    void restore_guess(PieceLayout& layout) const {
         for (std::size_t i = 0; i < layout.pieces; ++i) {
             layout.waypoints[i] = saved_waypoints_[i];
             layout.durations[i] = saved_durations_[i];
@@ -305,7 +312,6 @@ class TrajectoryOptimizer {
         return true;
     }
 
-    const corridor::PathCurve* timed_path_ = nullptr;  // this call's front-end path, if any
     MinimumJerkStorage<MaxPieces> jerk_storage_;
     MinimumJerk solver_;
     Lbfgs lbfgs_;
