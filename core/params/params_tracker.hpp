@@ -13,6 +13,8 @@
     X(double, tracker_standoff_distance_m, 1.2, 0.0, 10.0,                                     \
       "wanted horizontal distance to the target")                                              \
     X(double, tracker_standoff_height_m, 0.2, -5.0, 10.0, "wanted height above the target")    \
+    X(double, tracker_goal_lead_s, 0.0, 0.0, 2.0,                                              \
+      "tracking plans aim at the stand-off point of the target this far in the future")        \
     X(double, tracker_min_target_distance_m, 0.8, 0.0, 10.0,                                   \
       "a plan passing nearer the predicted target than this (horizontally) is rejected")       \
     X(double, tracker_fence_min_x, -100.0, -1.0e4, 1.0e4, "geofence box, world ENU, m")        \

@@ -10,6 +10,7 @@ TrackerConfig TrackerConfig::from_params(const Params& params) {
     c.hold_timeout_s = params.tracker_hold_timeout_s;
     c.standoff_distance_m = params.tracker_standoff_distance_m;
     c.standoff_height_m = params.tracker_standoff_height_m;
+    c.goal_lead_s = params.tracker_goal_lead_s;
     c.min_target_distance_m = params.tracker_min_target_distance_m;
     c.fence =
         Eigen::AlignedBox3d(Eigen::Vector3d(params.tracker_fence_min_x, params.tracker_fence_min_y,

@@ -23,6 +23,7 @@ struct TrackerConfig {
     double hold_timeout_s = 4.0;
     double standoff_distance_m = 1.2;
     double standoff_height_m = 0.4;
+    double goal_lead_s = 0.0;
     double min_target_distance_m = 0.8;
     Eigen::AlignedBox3d fence{Eigen::Vector3d(-100.0, -100.0, 0.5),
                               Eigen::Vector3d(100.0, 100.0, 2.6)};

@@ -25,11 +25,14 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
     const double allowed = std::min(config_.min_target_distance_m, flying_on + 1.0e-3);
     PlanOutcome outcome = PlanOutcome::kNotPlanned;
     const Standoff standoff{config_.standoff_distance_m, config_.standoff_height_m};
+    // The goal may be taken from further along the prediction: a plan aimed at where the person
+    // is arrives some tenths of a second later, so a runner is followed that much further back.
+    const Timestamp goal_time = start_time + Duration::from_seconds(config_.goal_lead_s);
     if (guidance_wanted(now, prediction.position(prediction.clamp_time(start_time)))) {
         // Stuck far from the person: this cycle's plan follows a grid path out. A cycle runs one
         // grid search or one hybrid A*, never both (the plan task's worst case); only a start
         // too near an obstacle for the coarse grid leaves the cycle to the hybrid A*.
-        const StandoffFuture goal(prediction, start_time, start.p, standoff, fence());
+        const StandoffFuture goal(prediction, goal_time, start.p, standoff, fence());
         double detour = 1.0;
         outcome = pipeline_.plan_guided(fenced, start, goal.position_at(0.0),
                                         config_.guide_lookahead_m, candidate_, status_, detour);
@@ -54,7 +57,7 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
     for (int attempt = 0; attempt < 2; ++attempt) {
         if (attempt == 1 && !pipeline_.tracking_budget_left()) break;
         const StandoffFuture goal(
-            prediction, start_time, start.p,
+            prediction, goal_time, start.p,
             Standoff{standoff.distance_m * (attempt == 0 ? 1.0 : 2.0), standoff.height_m}, fence());
         outcome = pipeline_.plan_tracking(fenced, start, goal, candidate_, status_);
         // A start whose point is free but from which no primitive is (the vehicle hovering at

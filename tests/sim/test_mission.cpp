@@ -47,6 +47,52 @@ TEST(MissionSlow, EachScenarioClassTakesOffTracksAndNeverCollides) {
     }
 }
 
+// A runner at 3 m/s along a straight line in the open, the planner given the true future. A plan
+// aimed at where the person is when it starts arrives about half a second later, so the gap
+// settles near the stand-off plus that half second of running; aiming at where the person will
+// be `tracker_goal_lead_s` later takes most of that back.
+double settled_gap_to_a_straight_runner(double goal_lead_s) {
+    Params params = board_params();
+    params.tracker_goal_lead_s = goal_lead_s;
+    Scenario s;
+    s.name = "straight-runner";
+    s.duration_s = 26.0;
+    s.world.bounds_min = Eigen::Vector3d(-20.0, -6.0, 0.0);
+    s.world.bounds_max = Eigen::Vector3d(70.0, 6.0, 3.0);  // the runner ends at x = 66
+    s.target.kind = TargetSpec::Kind::kWaypoints;
+    // Standing for a second, then off at 3 m/s: evenly spaced waypoints give the spline that
+    // speed between them; the last (where it stops) lies beyond the mission's end.
+    s.target.waypoints.push_back(Waypoint{0.0, Eigen::Vector3d(-15.0, 0.0, 1.2)});
+    for (int k = 0; k <= 27; ++k) {
+        const double t = 1.0 + k;
+        s.target.waypoints.push_back(Waypoint{t, Eigen::Vector3d(-15.0 + 3.0 * k, 0.0, 1.2)});
+    }
+    s.uav.start = Eigen::Vector3d(-16.5, 0.0, 1.5);
+    s.sensing.ground_truth_prediction = true;
+    MissionOptions options;
+    options.measure_time = false;
+    const MissionResult r = run_mission(s, params, options);
+    EXPECT_EQ(r.collisions, 0);
+    double sum = 0.0;
+    int n = 0;
+    for (const TraceSample& sample : r.trace.samples) {
+        if (sample.t < 14.0 || sample.t > 24.0) continue;  // after closing in from the start
+        sum += sample.horizontal_distance;
+        ++n;
+    }
+    EXPECT_GT(n, 10);
+    return n > 0 ? sum / n : 0.0;
+}
+
+// The boards leave the lead at 0: with Kestrel's own prediction aiming ahead costs more than it
+// gains (docs/benchmarks.md); with an exact future 0.25 s is the measured best.
+TEST(MissionSlow, AimingAheadOfARunnerClosesTheGapThatAimingAtThemLeaves) {
+    const double at_them = settled_gap_to_a_straight_runner(0.0);
+    const double ahead = settled_gap_to_a_straight_runner(0.25);
+    EXPECT_GT(at_them, 2.0);  // stand-off 0.9 m + about 0.45 s at 3 m/s
+    EXPECT_LT(ahead, at_them - 0.4) << "aiming ahead " << ahead << " m, at them " << at_them;
+}
+
 TEST(MissionSlow, SameScenarioAndSeedGiveTheSameReportOutsideTiming) {
     const Params params = board_params();
     MissionOptions options;
