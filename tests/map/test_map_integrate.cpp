@@ -490,6 +490,43 @@ TEST(MapIntegrate, AReadingBesideTheTargetBoxIsMapped) {
     EXPECT_NE(map->voxel_state(Eigen::Vector3d(1.32, 0.05, 1.85)), VoxelState::kOccupied);
 }
 
+// A trunk the person runs past, a little in front of them, its face 0.6 m to the side of their
+// centre: the tracker's mask (radius 0.4 m) with the boards' 0.3 m margin hides it (a vehicle
+// following then learns of it late); 0.15 m maps it, and still masks the person (0.25 m). The
+// boards keep 0.3 m: over the Table II campaign the smaller margin moved one contact from Kestrel's
+// own prediction to the true future (docs/benchmarks.md).
+TEST(MapIntegrate, ATrunkBesideThePersonIsMappedWithAFifteenCentimetreMaskMargin) {
+    const BodyPose body = test::pose_at(kStart);
+    const Eigen::Vector3d person(1.55, 0.05, 0.95);
+    const Eigen::AlignedBox3d trunk(Eigen::Vector3d(1.0, 0.65, -1), Eigen::Vector3d(1.2, 0.85, 3));
+    const auto depth =
+        test::render_depth({person_box_at(person), trunk}, test::camera_to_world(body),
+                           test::small_intrinsics(), kWidth, kHeight);
+    for (const double margin : {0.3, 0.15}) {
+        MapConfig c = test_config();
+        c.target_mask_margin = margin;
+        auto map = test::make_map<SmallMap>(c, kStart);
+        TargetMask target;
+        target.enabled = true;
+        target.center = person;  // radius and height: the tracker's (0.4 m, 1.8 m)
+        IntegrationReport r;
+        for (int i = 1; i <= 4; ++i) {
+            DepthFrame f = test::make_frame(depth, kWidth, kHeight, body, i);
+            f.target = target;
+            r = map->integrate(f);
+        }
+        EXPECT_GT(r.readings_masked, 0u) << margin;
+        EXPECT_NE(map->voxel_state(Eigen::Vector3d(1.32, 0.05, 1.05)), VoxelState::kOccupied)
+            << margin;
+        const VoxelState trunk_face = map->voxel_state(Eigen::Vector3d(1.02, 0.72, 1.05));
+        if (margin > 0.2) {
+            EXPECT_NE(trunk_face, VoxelState::kOccupied);
+        } else {
+            EXPECT_EQ(trunk_face, VoxelState::kOccupied);
+        }
+    }
+}
+
 TEST(MapIntegrate, PointCloudTargetMaskUsesTheWorldBox) {
     auto map = test::make_map<SmallMap>(test_config(), kStart);
     std::vector<Eigen::Vector3d> points = {{1.5, 0.0, 0.0}, {1.5, 1.5, 0.0}};
