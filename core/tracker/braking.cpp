@@ -51,15 +51,43 @@ BrakePlan plan_brake(const traj::KinematicState& from, const map::OccupancyQuery
                                  gentle * 1.7};
     BrakePlan hardest_plan;
     bool have_hardest = false;
+    int samples = 0;
     for (const double duration : candidates) {
         BrakePlan plan = evaluate(from, duration, map, config);
-        if (plan.ok()) return plan;
+        samples += plan.samples;
+        if (plan.ok()) {
+            plan.samples = samples;
+            return plan;
+        }
         if (duration == hardest && !have_hardest) {
             hardest_plan = plan;
             have_hardest = true;
         }
     }
+    hardest_plan.samples = samples;
     return hardest_plan;
+}
+
+EarlierStop find_earlier_stop(const traj::TrajectoryView& trajectory, double first, int points,
+                              const map::OccupancyQuery& map, const BrakeConfig& config) {
+    EarlierStop out;
+    if (trajectory.empty() || points < 1) return out;
+    const double total = trajectory.duration();
+    if (!(total > first)) return out;
+    for (int k = points; k >= 1; --k) {
+        // k = points is one step short of the end (the end itself was tried), k = 1 is `first`.
+        const double t = first + (total - first) * static_cast<double>(k - 1) / points;
+        BrakePlan brake = plan_brake(trajectory.state(t), map, config);
+        ++out.brakes_tried;
+        out.samples += brake.samples;
+        if (brake.ok()) {
+            out.found = true;
+            out.time = t;
+            out.brake = brake;
+            return out;
+        }
+    }
+    return out;
 }
 
 }  // namespace kestrel::tracker

@@ -20,7 +20,7 @@ struct BrakePlan {
     traj::PolynomialPiece piece;
     bool free = false;           // every sample is in free space of `map`
     bool within_limits = false;  // |a| <= max_accel on every sample
-    int samples = 0;             // map queries made
+    int samples = 0;             // map queries made, over every candidate tried
     bool ok() const { return free && within_limits; }
 };
 
@@ -30,5 +30,19 @@ struct BrakePlan {
 // answer left, and the report says it was not verified). A fixed number of candidates.
 BrakePlan plan_brake(const traj::KinematicState& from, const map::OccupancyQuery& map,
                      const BrakeConfig& config);
+
+// A trajectory whose end has no safe stop may still be flown up to an earlier point that has
+// one. Tried: `points` times evenly from `first` (the next plan's stitch point, which must come
+// before the stop) up to the end, latest first; found is false when none stops safely.
+struct EarlierStop {
+    bool found = false;
+    double time = 0.0;  // into the trajectory
+    BrakePlan brake;    // from its state at `time`
+    int brakes_tried = 0;
+    int samples = 0;  // map queries made
+};
+
+EarlierStop find_earlier_stop(const traj::TrajectoryView& trajectory, double first, int points,
+                              const map::OccupancyQuery& map, const BrakeConfig& config);
 
 }  // namespace kestrel::tracker

@@ -41,6 +41,7 @@ struct TrackerCounters {
     std::uint64_t brakes = 0;
     std::uint64_t escapes = 0;            // moves out of an obstacle's inflated margin
     std::uint64_t guided_plans = 0;       // committed plans along a grid path (stuck)
+    std::uint64_t earlier_stops = 0;      // plans flown up to an earlier safe stop than their end
     std::uint64_t safety_violations = 0;  // cycles whose committed trajectory collided
     std::uint64_t unverified_brakes = 0;  // brakes flown although not verified free
     std::uint64_t detections_used = 0;

@@ -24,6 +24,7 @@ TrackerConfig TrackerConfig::from_params(const Params& params) {
     c.yaw_target_keep_rad = params.tracker_yaw_target_keep_rad;
     c.yaw_max_off_path_rad = params.tracker_yaw_max_off_path_rad;
     c.brake_accel = params.tracker_brake_accel;
+    c.safe_stop_points = params.tracker_safe_stop_points;
     c.safety_step_s = params.tracker_safety_step_s;
     c.safety_max_samples = params.tracker_safety_max_samples;
     c.min_remaining_s = params.tracker_min_remaining_s;

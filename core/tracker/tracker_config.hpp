@@ -34,6 +34,7 @@ struct TrackerConfig {
     double yaw_target_keep_rad = 1.3;
     double yaw_max_off_path_rad = 0.5;
     double brake_accel = 3.5;
+    int safe_stop_points = 0;
     double safety_step_s = 0.01;
     int safety_max_samples = 800;
     double min_remaining_s = 0.4;

@@ -262,10 +262,24 @@ bool Tracker<Caps>::stop_is_safe(Trajectory& trajectory, const map::OccupancyQue
     brake.brake_accel = config_.brake_accel;
     brake.max_accel = config_.backend.max_accel;
     const BrakePlan plan = plan_brake(end, map, brake);
-    if (!plan.ok()) return false;
-    if (trajectory.duration() < config_.replan_latency_s + 1.0e-6)
-        return trajectory.push_back(plan.piece.coeffs, plan.piece.duration);
-    return true;
+    if (plan.ok()) {
+        if (trajectory.duration() < config_.replan_latency_s + 1.0e-6)
+            return trajectory.push_back(plan.piece.coeffs, plan.piece.duration);
+        return true;
+    }
+    // No stop from the end (it runs on at the person's speed, often towards what they pass):
+    // flown up to an earlier point that has one, then that stop. Later plans replace it long
+    // before; only the next stitch point must come first.
+    const EarlierStop earlier = find_earlier_stop(trajectory.view(), config_.replan_latency_s,
+                                                  config_.safe_stop_points, map, brake);
+    if (earlier.found) {
+        trajectory.truncate(earlier.time);
+        if (trajectory.push_back(earlier.brake.piece.coeffs, earlier.brake.piece.duration)) {
+            ++counters_.earlier_stops;
+            return true;
+        }
+    }
+    return false;
 }
 
 template <typename Caps>

@@ -30,6 +30,20 @@ class PiecewiseTrajectory {
         return true;
     }
 
+    // Keeps [0, t], the piece holding t shortened to end there (t after the piece's start, so
+    // its new duration is positive); no-op at or past the end, empty at or before 0.
+    void truncate(double t) {
+        if (count_ == 0 || !(t < duration())) return;
+        if (!(t > 0.0)) {
+            count_ = 0;
+            return;
+        }
+        double local = 0.0;
+        const std::size_t i = view().locate(t, local);
+        pieces_[i].duration = local;
+        count_ = i + 1;
+    }
+
     TrajectoryView view() const { return TrajectoryView(pieces_.data(), count_); }
     std::size_t piece_count() const { return count_; }
     bool empty() const { return count_ == 0; }

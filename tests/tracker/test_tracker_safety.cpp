@@ -1,7 +1,7 @@
 // What makes the tracker safe to fly: continuity at every stitch, the per-cycle collision check
-// of the committed trajectory, escapes from an obstacle's margin, the geofence, the minimum
-// distance to the person, rejected detections, the scheduler's rates, and no heap in the steady
-// state.
+// of the committed trajectory, earlier stops, escapes from an obstacle's margin, the geofence, the
+// minimum distance to the person, rejected detections, the scheduler's rates, and no heap in the
+// steady state.
 #include <gtest/gtest.h>
 
 #include "alloc_guard.hpp"
@@ -147,6 +147,57 @@ TEST(TrackerSafety, StartInsideAnObstaclesMarginEscapesAndTracksOn) {
     EXPECT_TRUE(h.tracker().occupancy().is_free(h.vehicle().position));  // out of the margin
     EXPECT_GT(h.vehicle().position.x(), wall.max().x() + margin);        // and past the wall
     EXPECT_EQ(h.tracker().state(), TrackerState::kTracking);
+}
+
+// A person runs at a wall and turns along it just short of it. Plans end at the stand-off point
+// at the person's velocity, so for a while a stop from their end would run into the wall: with
+// no earlier stop tried those plans are refused and the vehicle flies on what it had; with
+// earlier stops tried they are flown up to a point that still stops clear.
+struct WallRun {
+    std::uint64_t plans_failed = 0;
+    std::uint64_t earlier_stops = 0;
+    double nearest_wall = 1e9;
+    bool stayed_free = true;
+};
+
+WallRun run_at_wall(int safe_stop_points) {
+    TrackerConfig config = test_config();
+    config.safe_stop_points = safe_stop_points;
+    Harness h(config);
+    h.target = [](double t) {
+        const double s = std::max(0.0, t - 5.0);
+        const double run = 6.0 / 3.0;  // 3 m/s from x = 2 to x = 8, then along the wall
+        if (s < run) return Eigen::Vector3d(2.0 + 3.0 * s, 0.0, 1.0);
+        return Eigen::Vector3d(8.0, 3.0 * (s - run), 1.0);
+    };
+    const Eigen::AlignedBox3d wall(Eigen::Vector3d(8.8, -6.0, 0.0),
+                                   Eigen::Vector3d(9.0, 12.0, 3.0));
+    h.add_wall(wall);
+    start_tracking(h);
+    WallRun out;
+    const std::uint64_t failed_before = h.tracker().counters().plans_failed;
+    h.run(5.0, [&] {
+        out.nearest_wall = std::min(out.nearest_wall, wall.exteriorDistance(h.vehicle().position));
+        out.stayed_free = out.stayed_free && h.tracker().occupancy().is_free(h.vehicle().position);
+    });
+    out.earlier_stops = h.tracker().counters().earlier_stops;
+    out.plans_failed = h.tracker().counters().plans_failed - failed_before;
+    return out;
+}
+
+TEST(TrackerSafety, APlanWhoseEndCannotStopIsFlownToAnEarlierSafeStop) {
+    const WallRun end_only = run_at_wall(0);
+    const WallRun earlier = run_at_wall(4);
+    // Measured: 45 plans refused at the turn with the end only; none, and 10 flown to an
+    // earlier stop, with earlier stops tried.
+    EXPECT_GT(end_only.plans_failed, 20u);
+    EXPECT_EQ(end_only.earlier_stops, 0u);
+    EXPECT_GT(earlier.earlier_stops, 0u);
+    EXPECT_LT(4 * earlier.plans_failed, end_only.plans_failed);
+    for (const WallRun& run : {end_only, earlier}) {
+        EXPECT_TRUE(run.stayed_free);
+        EXPECT_GT(run.nearest_wall, 0.35);  // outside the obstacle margin
+    }
 }
 
 TEST(TrackerSafety, NeverLeavesTheGeofence) {

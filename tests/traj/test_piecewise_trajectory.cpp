@@ -73,6 +73,37 @@ TEST(PiecewiseTrajectory, LocatesPiecesAndClampsTime) {
     EXPECT_EQ(traj.position(std::numeric_limits<double>::quiet_NaN()), traj.position(0.0));
 }
 
+TEST(PiecewiseTrajectory, TruncatingKeepsTheSameMotionUpToTheCut) {
+    // split_cubic: x = t^3 in two pieces, [0, 1] and [1, 2.5].
+    PiecewiseTrajectory<4> late = split_cubic();
+    late.truncate(2.0);  // inside the second piece
+    EXPECT_EQ(late.piece_count(), 2u);
+    EXPECT_DOUBLE_EQ(late.duration(), 2.0);
+    EXPECT_NEAR(late.position(2.0).x(), 8.0, 1e-12);
+    EXPECT_NEAR(late.velocity(1.5).x(), 3 * 1.5 * 1.5, 1e-12);
+
+    PiecewiseTrajectory<4> boundary = split_cubic();
+    boundary.truncate(1.0);  // exactly at the join: the second piece goes
+    EXPECT_EQ(boundary.piece_count(), 1u);
+    EXPECT_DOUBLE_EQ(boundary.duration(), 1.0);
+
+    PiecewiseTrajectory<4> early = split_cubic();
+    early.truncate(0.5);
+    EXPECT_EQ(early.piece_count(), 1u);
+    EXPECT_NEAR(early.position(9.0).x(), 0.125, 1e-12);  // holds the cut's end
+
+    PiecewiseTrajectory<4> whole = split_cubic();
+    whole.truncate(2.5);
+    whole.truncate(7.0);
+    whole.truncate(std::numeric_limits<double>::quiet_NaN());
+    EXPECT_EQ(whole.piece_count(), 2u);
+    EXPECT_DOUBLE_EQ(whole.duration(), 2.5);
+
+    PiecewiseTrajectory<4> none = split_cubic();
+    none.truncate(0.0);
+    EXPECT_TRUE(none.empty());
+}
+
 TEST(PiecewiseTrajectory, RejectsBadPiecesAndRespectsCapacity) {
     PiecewiseTrajectory<2> traj;
     const PieceCoefficients c = sample_coefficients();
