@@ -66,11 +66,14 @@ def main(results_path, out_path):
         # three. Its plans share one work budget (PlanningPipeline::begin_cycle): the
         # stand-off and the retreat plan one hybrid A* budget and one back-end budget, the
         # grid search (the re-location's with the repair's bridges, or the guided plan's) one
-        # grid budget. Up to two corridors (the retreat plan; a failed join).
+        # grid budget. Up to two corridors (the retreat plan; a failed join). One safe-stop
+        # check, of the plan that is committed.
         search = max(ir(b, "search_budget") or 0, ir(b, "grid_relocate") or 0,
                      ir(b, "grid_guided") or 0)
-        out["plan"] = ("max(search_budget, grid_relocate, grid_guided) + 2 x corridor + backend",
-                       search + 2 * (ir(b, "corridor") or 0) + (ir(b, "backend") or 0))
+        out["plan"] = ("max(search_budget, grid_relocate, grid_guided) + 2 x corridor + backend"
+                       " + safe_stop",
+                       search + 2 * (ir(b, "corridor") or 0) + (ir(b, "backend") or 0) +
+                       (ir(b, "safe_stop") or 0))
         return out
 
     failed = []
@@ -96,10 +99,11 @@ def main(results_path, out_path):
     w("- The plan task is composed of its stages' worst cases: a cycle tracks, tracks guided along")
     w("  a grid path (stuck far from the target) or re-locates, and every plan it tries shares one")
     w("  hybrid A*, one grid A* and one back-end budget, so the worst cycle is one search, guided")
-    w("  grid search or re-location, two corridors and one back-end call at its")
-    w("  budget. The safety checks of a cycle (the committed trajectory and a brake")
-    w("  after it against the map, at most `tracker_safety_max_samples` samples) and the state")
-    w("  machine are not in a fixture (see the margin).")
+    w("  grid search or re-location, two corridors, one back-end call at its budget and the")
+    w("  safe-stop check of the plan it commits (brakes from its end and from every earlier")
+    w("  point tried, all failing). The safety checks of a cycle (the committed trajectory and")
+    w("  a brake after it against the map, at most `tracker_safety_max_samples` samples) and")
+    w("  the state machine are not in a fixture (see the margin).")
     w("- Cache misses, interrupts and the OS are not modelled; the margin must cover them.")
     w("")
     w("## Work counters (machine-independent)")

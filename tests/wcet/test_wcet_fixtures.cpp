@@ -143,6 +143,16 @@ TEST(WcetFixtures, BackendFillsThePiecesAndSpendsItsEvaluationBudget) {
     EXPECT_NE(r.status, "validated") << "the fixture is built so validation keeps failing";
 }
 
+TEST(WcetFixtures, SafeStopTriesEveryBrakeAndFindsNone) {
+    const FixtureReport r = run_fixture("safe_stop");
+    expect_within_budgets(r);
+    EXPECT_EQ(r.status, "no_stop") << "the wall must be inside every brake's path";
+    const WorkCounter brakes = r.counter("brakes");
+    EXPECT_EQ(brakes.value, brakes.budget) << "the end and every earlier point are tried";
+    // Six candidate durations per brake, the gentlest at the speed limit over a second long.
+    EXPECT_GT(r.counter("samples").value, brakes.value * 600);
+}
+
 TEST(WcetFixtures, SchedulerWorstTickHasEveryTaskDue) {
     const FixtureReport r = run_fixture("scheduler");
     expect_within_budgets(r);
