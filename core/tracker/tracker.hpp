@@ -201,8 +201,10 @@ class Tracker {
     void stop_guiding();
     PlanOutcome injected_plan_failure();
     bool brake_from(Timestamp start);
+    // earlier_stops: a tracking plan (replanned every cycle) may be flown to an earlier safe
+    // stop; a re-location plan (planned once, so it must reach its goal) may not.
     PlanOutcome commit_plan(PlanOutcome outcome, Timestamp start_time,
-                            const map::OccupancyQuery& fenced);
+                            const map::OccupancyQuery& fenced, bool earlier_stops);
     PlanOutcome escape(Timestamp start_time, const traj::KinematicState& start,
                        const map::OccupancyQuery& fenced);
     bool retreat_from_target(Timestamp start_time, const traj::KinematicState& start,
@@ -211,7 +213,7 @@ class Tracker {
     bool commit_short_move(Timestamp start_time, const traj::KinematicState& start,
                            const traj::KinematicState& to, const map::OccupancyQuery* map,
                            double speed);
-    bool stop_is_safe(Trajectory& trajectory, const map::OccupancyQuery& map);
+    bool stop_is_safe(Trajectory& trajectory, const map::OccupancyQuery& map, bool earlier_stops);
     void keep_flying_or_brake(Timestamp now);
     void enter(TrackerState next, TransitionReason reason, Timestamp now);
     void request(hal::AutopilotCommand command, Timestamp now, double value = 0.0);

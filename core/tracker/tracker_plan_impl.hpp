@@ -43,7 +43,7 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
             if (outcome == PlanOutcome::kCommitted &&
                 min_target_distance(candidate_.view(), start_time, prediction, 0.05) < allowed)
                 outcome = PlanOutcome::kTooCloseToTarget;
-            outcome = commit_plan(outcome, start_time, fenced);
+            outcome = commit_plan(outcome, start_time, fenced, true);
             if (outcome == PlanOutcome::kCommitted) ++counters_.guided_plans;
             // Guided until the way to the person is about straight (the hybrid A* finds that)
             // or a guided plan fails: then the hybrid A* plans, and being stuck starts over.
@@ -82,7 +82,7 @@ PlanOutcome Tracker<Caps>::plan_towards_target(Timestamp now) {
         brake_from(start_time);
         return status_.outcome = PlanOutcome::kTooCloseToTarget;
     }
-    return commit_plan(outcome, start_time, fenced);
+    return commit_plan(outcome, start_time, fenced, true);
 }
 
 template <typename Caps>
@@ -109,7 +109,7 @@ PlanOutcome Tracker<Caps>::plan_relocation(Timestamp now) {
     if (status_.grid == search::GridStatus::kStartOccupied ||
         status_.corridor == corridor::CorridorStatus::kStartBlocked)
         return status_.outcome = escape(start_time, start, fenced);
-    return commit_plan(outcome, start_time, fenced);
+    return commit_plan(outcome, start_time, fenced, false);
 }
 
 // Stuck: the target farther than the guide distance while the vehicle has not left a small
@@ -150,8 +150,8 @@ PlanOutcome Tracker<Caps>::injected_plan_failure() {
 // vehicle can still stop from its end; then it is stitched in at `start_time`.
 template <typename Caps>
 PlanOutcome Tracker<Caps>::commit_plan(PlanOutcome outcome, Timestamp start_time,
-                                       const map::OccupancyQuery& fenced) {
-    if (outcome == PlanOutcome::kCommitted && !stop_is_safe(candidate_, fenced))
+                                       const map::OccupancyQuery& fenced, bool earlier_stops) {
+    if (outcome == PlanOutcome::kCommitted && !stop_is_safe(candidate_, fenced, earlier_stops))
         outcome = PlanOutcome::kNoSafeStop;
     if (outcome == PlanOutcome::kCommitted) {
         committed_.commit(candidate_, start_time);
@@ -255,7 +255,8 @@ void Tracker<Caps>::keep_flying_or_brake(Timestamp now) {
 // next plan's stitch point (one replan latency on) gets that brake appended: the stream must
 // never run past an end that is still moving (it would step to rest there).
 template <typename Caps>
-bool Tracker<Caps>::stop_is_safe(Trajectory& trajectory, const map::OccupancyQuery& map) {
+bool Tracker<Caps>::stop_is_safe(Trajectory& trajectory, const map::OccupancyQuery& map,
+                                 bool earlier_stops) {
     const traj::KinematicState end = trajectory.state(trajectory.duration());
     if (end.v.norm() < 1.0e-3) return true;
     BrakeConfig brake;
@@ -270,6 +271,7 @@ bool Tracker<Caps>::stop_is_safe(Trajectory& trajectory, const map::OccupancyQue
     // No stop from the end (it runs on at the person's speed, often towards what they pass):
     // flown up to an earlier point that has one, then that stop. Later plans replace it long
     // before; only the next stitch point must come first.
+    if (!earlier_stops) return false;
     const EarlierStop earlier = find_earlier_stop(trajectory.view(), config_.replan_latency_s,
                                                   config_.safe_stop_points, map, brake);
     if (earlier.found) {
