@@ -68,20 +68,23 @@ BrakePlan plan_brake(const traj::KinematicState& from, const map::OccupancyQuery
     return hardest_plan;
 }
 
-EarlierStop find_earlier_stop(const traj::TrajectoryView& trajectory, double first, int points,
-                              const map::OccupancyQuery& map, const BrakeConfig& config) {
-    EarlierStop out;
-    if (trajectory.empty() || points < 1) return out;
+SafeStop find_safe_stop(const traj::TrajectoryView& trajectory, double first, int points,
+                        const map::OccupancyQuery& map, const BrakeConfig& config) {
+    SafeStop out;
+    if (trajectory.empty()) return out;
     const double total = trajectory.duration();
-    if (!(total > first)) return out;
-    for (int k = points; k >= 1; --k) {
-        // k = points is one step short of the end (the end itself was tried), k = 1 is `first`.
-        const double t = first + (total - first) * static_cast<double>(k - 1) / points;
+    // k = points + 1 is the end; k = points is one step short of it, k = 1 is `first`.
+    const int earlier = total > first ? std::max(points, 0) : 0;
+    for (int k = earlier + 1; k >= 1; --k) {
+        const bool at_end = k == earlier + 1;
+        const double t =
+            at_end ? total : first + (total - first) * static_cast<double>(k - 1) / earlier;
         BrakePlan brake = plan_brake(trajectory.state(t), map, config);
         ++out.brakes_tried;
         out.samples += brake.samples;
         if (brake.ok()) {
             out.found = true;
+            out.at_end = at_end;
             out.time = t;
             out.brake = brake;
             return out;

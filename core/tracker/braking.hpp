@@ -31,18 +31,20 @@ struct BrakePlan {
 BrakePlan plan_brake(const traj::KinematicState& from, const map::OccupancyQuery& map,
                      const BrakeConfig& config);
 
-// A trajectory whose end has no safe stop may still be flown up to an earlier point that has
-// one. Tried: `points` times evenly from `first` (the next plan's stitch point, which must come
-// before the stop) up to the end, latest first; found is false when none stops safely.
-struct EarlierStop {
+// The stop a trajectory that ends moving flies if no later plan comes: the brake from its end,
+// or, when that one is not free, from the latest of `points` earlier times spread evenly from
+// `first` (the next plan's stitch point, which must come before the stop) up to the end. found
+// is false when none of them stops safely. points = 0 tries the end only.
+struct SafeStop {
     bool found = false;
-    double time = 0.0;  // into the trajectory
-    BrakePlan brake;    // from its state at `time`
+    bool at_end = false;  // the brake starts at the trajectory's end
+    double time = 0.0;    // where the brake starts, into the trajectory
+    BrakePlan brake;      // from the trajectory's state at `time`
     int brakes_tried = 0;
-    int samples = 0;  // map queries made
+    int samples = 0;  // map queries made, over every brake tried
 };
 
-EarlierStop find_earlier_stop(const traj::TrajectoryView& trajectory, double first, int points,
-                              const map::OccupancyQuery& map, const BrakeConfig& config);
+SafeStop find_safe_stop(const traj::TrajectoryView& trajectory, double first, int points,
+                        const map::OccupancyQuery& map, const BrakeConfig& config);
 
 }  // namespace kestrel::tracker

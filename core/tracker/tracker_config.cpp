@@ -70,4 +70,11 @@ Status TrackerConfig::validate() const {
     return Status::kOk;
 }
 
+BrakeConfig TrackerConfig::brakes() const {
+    BrakeConfig brake;
+    brake.brake_accel = brake_accel;
+    brake.max_accel = backend.max_accel;
+    return brake;
+}
+
 }  // namespace kestrel::tracker

@@ -11,6 +11,7 @@
 #include "params/params.hpp"
 #include "predict/predictor_config.hpp"
 #include "search/search_config.hpp"
+#include "tracker/braking.hpp"
 
 namespace kestrel::tracker {
 
@@ -64,6 +65,8 @@ struct TrackerConfig {
     // a guide distance inside the stand-off, or limits the planners disagree on (the back-end
     // may not allow more than the search).
     Status validate() const;
+    // Every brake the tracker plans: this deceleration, never above the back-end's a_max.
+    BrakeConfig brakes() const;
 };
 
 }  // namespace kestrel::tracker

@@ -28,10 +28,7 @@ const CycleStatus& Tracker<Caps>::plan_cycle(Timestamp now) {
         // end: that has to stay free too.
         if (!check.collides) {
             const traj::KinematicState end = committed_.planned_end_state();
-            BrakeConfig brake;
-            brake.brake_accel = config_.brake_accel;
-            brake.max_accel = config_.backend.max_accel;
-            if (end.v.norm() > 1.0e-3 && !plan_brake(end, fenced, brake).ok()) {
+            if (end.v.norm() > 1.0e-3 && !plan_brake(end, fenced, config_.brakes()).ok()) {
                 check.collides = true;
                 check.time_to_collision_s = (committed_.end_time() - now).seconds();
             }

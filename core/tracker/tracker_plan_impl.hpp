@@ -259,39 +259,29 @@ bool Tracker<Caps>::stop_is_safe(Trajectory& trajectory, const map::OccupancyQue
                                  bool earlier_stops) {
     const traj::KinematicState end = trajectory.state(trajectory.duration());
     if (end.v.norm() < 1.0e-3) return true;
-    BrakeConfig brake;
-    brake.brake_accel = config_.brake_accel;
-    brake.max_accel = config_.backend.max_accel;
-    const BrakePlan plan = plan_brake(end, map, brake);
-    if (plan.ok()) {
+    // No stop from the end (it runs on at the person's speed, often towards what they pass):
+    // a tracking plan may be flown up to an earlier point that has one, then that stop. Later
+    // plans replace it long before; only the next stitch point must come first.
+    const SafeStop stop =
+        find_safe_stop(trajectory.view(), config_.replan_latency_s,
+                       earlier_stops ? config_.safe_stop_points : 0, map, config_.brakes());
+    if (!stop.found) return false;
+    if (stop.at_end) {
         if (trajectory.duration() < config_.replan_latency_s + 1.0e-6)
-            return trajectory.push_back(plan.piece.coeffs, plan.piece.duration);
+            return trajectory.push_back(stop.brake.piece.coeffs, stop.brake.piece.duration);
         return true;
     }
-    // No stop from the end (it runs on at the person's speed, often towards what they pass):
-    // flown up to an earlier point that has one, then that stop. Later plans replace it long
-    // before; only the next stitch point must come first.
-    if (!earlier_stops) return false;
-    const EarlierStop earlier = find_earlier_stop(trajectory.view(), config_.replan_latency_s,
-                                                  config_.safe_stop_points, map, brake);
-    if (earlier.found) {
-        trajectory.truncate(earlier.time);
-        if (trajectory.push_back(earlier.brake.piece.coeffs, earlier.brake.piece.duration)) {
-            ++counters_.earlier_stops;
-            return true;
-        }
-    }
-    return false;
+    trajectory.truncate(stop.time);
+    if (!trajectory.push_back(stop.brake.piece.coeffs, stop.brake.piece.duration)) return false;
+    ++counters_.earlier_stops;
+    return true;
 }
 
 template <typename Caps>
 bool Tracker<Caps>::brake_from(Timestamp start) {
     const traj::KinematicState from = plan_start(start);
     const FencedMap fenced(map_, fence());
-    BrakeConfig brake;
-    brake.brake_accel = config_.brake_accel;
-    brake.max_accel = config_.backend.max_accel;
-    const BrakePlan plan = plan_brake(from, fenced, brake);
+    const BrakePlan plan = plan_brake(from, fenced, config_.brakes());
     // Replacing a brake in progress with an unverified one only restarts its deceleration
     // ramp (the vehicle would stop later, not sooner): keep the one being flown.
     if (!plan.ok() && braking_ && !committed_.empty()) return false;
