@@ -176,10 +176,15 @@ WallRun run_at_wall(int safe_stop_points) {
     start_tracking(h);
     WallRun out;
     const std::uint64_t failed_before = h.tracker().counters().plans_failed;
-    h.run(5.0, [&] {
+    const std::function<void()> watch = [&] {
         out.nearest_wall = std::min(out.nearest_wall, wall.exteriorDistance(h.vehicle().position));
         out.stayed_free = out.stayed_free && h.tracker().occupancy().is_free(h.vehicle().position);
-    });
+    };
+    {
+        // Cutting a plan short and appending its stop is part of the steady-state loop.
+        kestrel::test::NoHeapScope guard("the run at the wall");
+        h.run(5.0, watch);
+    }
     out.earlier_stops = h.tracker().counters().earlier_stops;
     out.plans_failed = h.tracker().counters().plans_failed - failed_before;
     return out;
