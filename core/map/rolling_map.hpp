@@ -86,6 +86,12 @@ class RollingMap final : public OccupancyQuery {
     // Where the vehicle is, for UnknownPolicy::kOccupiedNearVehicle; integrate() sets it too.
     bool set_vehicle_position(const Eigen::Vector3d& position);
     const Eigen::Vector3d& vehicle_position() const { return vehicle_position_; }
+    // Widens the near radius of unknown space (never below the configured one), e.g. to the
+    // vehicle's stopping distance: unknown space it could not stop short of is not free.
+    void set_unknown_near_radius(double radius) {
+        near_radius_ = radius > config_.unknown_near_radius ? radius : config_.unknown_near_radius;
+    }
+    double unknown_near_radius() const { return near_radius_; }
 
     // --- integration (rolling_map_integrate_impl.hpp) -----------------------------------------
     IntegrationReport integrate(const DepthFrame& frame);
@@ -165,7 +171,7 @@ class RollingMap final : public OccupancyQuery {
     void inflate_into(const Clip& source, const Clip& target);
     bool unknown_blocks(const CellIndex& c) const;
     bool near_unknown_reaches(const CellIndex& lo, const CellIndex& hi) const;
-    ColumnBits near_only(std::int32_t x, std::int32_t y, ColumnBits bits) const;
+    ColumnBits near_only(std::int32_t x, std::int32_t y, ColumnBits bits, double radius) const;
     bool within_near_radius(const CellIndex& lo, const CellIndex& hi) const;
     // Levels of column (x, y) inside the last frame's target box (0 outside it or without one).
     ColumnBits target_levels(std::int32_t x, std::int32_t y) const;
@@ -219,6 +225,7 @@ class RollingMap final : public OccupancyQuery {
     std::int32_t origin_x_ = 0;
     std::int32_t origin_y_ = 0;
     Eigen::Vector3d vehicle_position_ = Eigen::Vector3d::Zero();
+    double near_radius_ = 0.0;
     // The masked person's box of the last frame, in cells. Unknown voxels inside it are unknown
     // because they were masked, not unseen: they block as usual but do not inflate into the
     // space around the person (the minimum target distance keeps the vehicle off them).

@@ -44,7 +44,7 @@ bool RollingMap<N, Z, R>::unknown_blocks(const CellIndex& c) const {
     if (config_.unknown_policy == UnknownPolicy::kFree) return false;
     if (config_.unknown_policy == UnknownPolicy::kOccupied)
         return ((unknown_bits_[column_index(c.x, c.y)] >> c.z) & 1u) != 0;
-    const double reach = config_.unknown_near_radius + config_.unknown_inflation_radius;
+    const double reach = near_radius_ + config_.unknown_inflation_radius;
     if (rolling_map_detail::squared_distance(grid_.center_of(c), vehicle_position_) >
         reach * reach * (1.0 + 1e-9) + 1e-12)
         return false;
@@ -54,7 +54,8 @@ bool RollingMap<N, Z, R>::unknown_blocks(const CellIndex& c) const {
 // Whether a near unknown voxel blocks a cell of the range lo..hi: one within the kernel of it
 // (by columns: a column's offset (ex, ey) from the range picks the kernel's half height, which
 // bounds the levels within the radius of the range), or, inside the last frame's target box,
-// one in the range itself (masked voxels are not inflated).
+// one in the range itself (masked voxels are not inflated). Masked voxels hide the person, not
+// unseen obstacles, so they are near within the configured radius only, not the widened one.
 template <std::size_t N, std::size_t Z, std::size_t R>
 bool RollingMap<N, Z, R>::near_unknown_reaches(const CellIndex& lo, const CellIndex& hi) const {
     const std::int32_t reach = unknown_kernel_.reach();
@@ -70,12 +71,17 @@ bool RollingMap<N, Z, R>::near_unknown_reaches(const CellIndex& lo, const CellIn
                 unknown_bits_[column_index(x, y)] & level_range(lo.z - half, hi.z + half);
             if (candidates == 0) continue;
             const ColumnBits in_target = target_levels(x, y);
+            ColumnBits masked = 0;
             if (in_target != 0) {
                 const ColumnBits own = ex == 0 && ey == 0 ? level_range(lo.z, hi.z) : 0;
-                candidates &= static_cast<ColumnBits>(~in_target | own);
+                masked = candidates & in_target & own;
+                candidates &= static_cast<ColumnBits>(~in_target);
             }
-            if (candidates != 0 && !all_near) candidates = near_only(x, y, candidates);
+            if (candidates != 0 && !all_near)
+                candidates = near_only(x, y, candidates, near_radius_);
             if (candidates != 0) return true;
+            if (masked != 0 && near_only(x, y, masked, config_.unknown_near_radius) != 0)
+                return true;
         }
     }
     return false;
@@ -85,7 +91,7 @@ bool RollingMap<N, Z, R>::near_unknown_reaches(const CellIndex& lo, const CellIn
 // (then the per-voxel distance test can be skipped): the farthest centre is at a corner.
 template <std::size_t N, std::size_t Z, std::size_t R>
 bool RollingMap<N, Z, R>::within_near_radius(const CellIndex& lo, const CellIndex& hi) const {
-    const double r = config_.unknown_near_radius;
+    const double r = near_radius_;
     const Eigen::Vector3d a = grid_.center_of(lo);
     const Eigen::Vector3d b = grid_.center_of(hi);
     const double dx =
@@ -109,13 +115,14 @@ typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::target_levels(std:
     return level_range(target_lo_.z, target_hi_.z);
 }
 
-// The levels of `bits` in column (x, y) whose voxel centres lie within the near radius.
+// The levels of `bits` in column (x, y) whose voxel centres lie within `radius` of the vehicle.
 template <std::size_t N, std::size_t Z, std::size_t R>
 typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::near_only(std::int32_t x,
                                                                         std::int32_t y,
-                                                                        ColumnBits bits) const {
+                                                                        ColumnBits bits,
+                                                                        double radius) const {
     ColumnBits blocked = 0;
-    const double r = config_.unknown_near_radius;
+    const double r = radius;
     while (bits != 0) {
         const auto z = static_cast<std::int32_t>(__builtin_ctzll(bits));
         bits &= static_cast<ColumnBits>(bits - 1);
@@ -181,7 +188,7 @@ bool RollingMap<N, Z, R>::is_box_free(const Eigen::AlignedBox3d& box) const {
     // within that radius of the box's cell centres, skipping the search when even the widened
     // box is clearly beyond the near radius.
     const Eigen::AlignedBox3d centres(grid_.center_of(lo), grid_.center_of(hi));
-    const double r = config_.unknown_near_radius;
+    const double r = near_radius_;
     const double inflation = config_.unknown_inflation_radius;
     Eigen::AlignedBox3d widened = centres;
     widened.min().array() -= inflation;

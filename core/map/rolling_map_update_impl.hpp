@@ -28,6 +28,7 @@ Status RollingMap<N, Z, R>::init(const MapConfig& config, const Eigen::Vector3d&
     if (valid != Status::kOk) return valid;
     if (!is_sane_point(takeoff)) return Status::kInvalidArgument;
     config_ = config;
+    near_radius_ = config.unknown_near_radius;
     table_ = LogOddsTable::from_config(config);
     ray_budget_ = config.max_rays_per_frame == 0 ? R : config.max_rays_per_frame;
     grid_ = GridGeometry(config.resolution, config.z_min);

@@ -35,6 +35,8 @@
     X(double, tracker_brake_accel, 3.5, 0.5, 50.0, "deceleration of braking trajectories")     \
     X(int, tracker_safe_stop_points, 0, 0, 8,                                                  \
       "earlier points of a plan tried for a safe stop when its end has none (0: end only)")    \
+    X(bool, tracker_unknown_near_stop, false, 0, 1,                                            \
+      "unknown space within the vehicle's stopping distance is not free (beyond the map's)")   \
     X(double, tracker_safety_step_s, 0.01, 0.001, 0.1,                                         \
       "sample step of the per-cycle collision check of the committed trajectory")              \
     X(int, tracker_safety_max_samples, 800, 10, 100000, "sample budget of that check")         \

@@ -1,5 +1,7 @@
 #include "tracker/tracker_config.hpp"
 
+#include <algorithm>
+
 namespace kestrel::tracker {
 
 TrackerConfig TrackerConfig::from_params(const Params& params) {
@@ -25,6 +27,7 @@ TrackerConfig TrackerConfig::from_params(const Params& params) {
     c.yaw_max_off_path_rad = params.tracker_yaw_max_off_path_rad;
     c.brake_accel = params.tracker_brake_accel;
     c.safe_stop_points = params.tracker_safe_stop_points;
+    c.unknown_near_stop = params.tracker_unknown_near_stop;
     c.safety_step_s = params.tracker_safety_step_s;
     c.safety_max_samples = params.tracker_safety_max_samples;
     c.min_remaining_s = params.tracker_min_remaining_s;
@@ -75,6 +78,14 @@ BrakeConfig TrackerConfig::brakes() const {
     brake.brake_accel = brake_accel;
     brake.max_accel = backend.max_accel;
     return brake;
+}
+
+double TrackerConfig::unknown_near_radius(double speed) const {
+    // The gentle brake (braking.cpp) decelerates over 1.5 v / a and covers half of v times that.
+    // (Sized by the hardest brake instead, it measured worse: docs/benchmarks.md, session 18.)
+    const double stop = 0.75 * speed * speed / brake_accel;
+    return std::max(map.unknown_near_radius,
+                    stop + speed * replan_latency_s + map.unknown_inflation_radius);
 }
 
 }  // namespace kestrel::tracker

@@ -36,6 +36,7 @@ struct TrackerConfig {
     double yaw_max_off_path_rad = 0.5;
     double brake_accel = 3.5;
     int safe_stop_points = 0;
+    bool unknown_near_stop = false;
     double safety_step_s = 0.01;
     int safety_max_samples = 800;
     double min_remaining_s = 0.4;
@@ -67,6 +68,10 @@ struct TrackerConfig {
     Status validate() const;
     // Every brake the tracker plans: this deceleration, never above the back-end's a_max.
     BrakeConfig brakes() const;
+    // With unknown_near_stop, how far around the vehicle unknown space is not free at `speed`:
+    // the gentle brake's distance, the distance flown over one replan latency before a brake
+    // can start, and the body's unknown inflation; never less than the map's near radius.
+    double unknown_near_radius(double speed) const;
 };
 
 }  // namespace kestrel::tracker

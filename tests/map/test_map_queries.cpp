@@ -183,6 +183,29 @@ TEST(MapUnknownPolicy, EachPolicyOnAFreshMap) {
     EXPECT_FALSE(kestrel_map->is_free(far));
 }
 
+// The tracker widens the near radius to the vehicle's stopping distance: unknown space it could
+// not stop short of is not free, point and box queries alike; it never narrows below the map's.
+TEST(MapUnknownPolicy, AWidenedNearRadiusBlocksFartherUnknownSpace) {
+    const Eigen::Vector3d vehicle(0.05, 0.05, 1.05);
+    const Eigen::Vector3d farther = vehicle + Eigen::Vector3d(1.5, 0, 0);
+    const Eigen::AlignedBox3d box(farther - Eigen::Vector3d::Constant(0.1),
+                                  farther + Eigen::Vector3d::Constant(0.1));
+    auto map = test::make_map<SmallMap>(query_config(UnknownPolicy::kOccupiedNearVehicle), vehicle);
+    const double configured = map->unknown_near_radius();
+    ASSERT_LT(configured + 0.3, 1.5);
+    EXPECT_TRUE(map->is_free(farther));
+    EXPECT_TRUE(map->is_box_free(box));
+    map->set_unknown_near_radius(2.0);
+    EXPECT_DOUBLE_EQ(map->unknown_near_radius(), 2.0);
+    EXPECT_FALSE(map->is_free(farther));
+    EXPECT_FALSE(map->is_box_free(box));
+    EXPECT_TRUE(map->is_free(vehicle + Eigen::Vector3d(2.5, 0, 0)));
+    map->set_unknown_near_radius(0.1);
+    EXPECT_DOUBLE_EQ(map->unknown_near_radius(), configured);
+    EXPECT_TRUE(map->is_free(farther));
+    EXPECT_FALSE(map->is_free(vehicle + Eigen::Vector3d(0.5, 0, 0)));
+}
+
 TEST(MapUnknownPolicy, TakeOffBubbleIsKnownFree) {
     MapConfig c = query_config(UnknownPolicy::kOccupied);  // the strictest policy
     c.free_bubble_radius = 1.0;
@@ -350,6 +373,54 @@ TEST(MapUnknownPolicy, UnknownInsideTheTargetBoxIsNotInflated) {
         EXPECT_EQ(map->is_box_free(box_at(beside_in)), masked);
         EXPECT_EQ(map->is_segment_free(vehicle, beside_in), masked);
     }
+}
+
+// Widening the near radius (the stopping distance) is for unseen space: unknown voxels of the
+// masked person's box stay near within the configured radius only, or a fast vehicle could not
+// close in on the person it follows.
+TEST(MapUnknownPolicy, AWidenedNearRadiusLeavesThePersonsMaskedBoxAlone) {
+    const Eigen::Vector3d vehicle(0.05, 0.05, 1.05);
+    const Eigen::Vector3d person(2.05, 0.05, 1.05);
+    MapConfig c = query_config(UnknownPolicy::kOccupiedNearVehicle);
+    c.unknown_inflation_radius = 0.2;
+    c.target_mask_margin = 0.1;
+    auto map = test::make_map<SmallMap>(c, vehicle);
+    // Known free everywhere but one voxel inside the person's box and one off it, both 1.7 m
+    // from the vehicle: beyond the configured radius, within the widened one.
+    const Eigen::Vector3d in_box = person + Eigen::Vector3d(-0.3, 0.0, 0.0);
+    const Eigen::Vector3d off_box = vehicle + Eigen::Vector3d(0.0, 1.7, 0.0);
+    const CellIndex a = map->grid().cell_of(in_box);
+    const CellIndex b = map->grid().cell_of(off_box);
+    const CellIndex v = map->grid().cell_of(vehicle);
+    for (int x = -25; x <= 25; ++x)
+        for (int y = -25; y <= 25; ++y)
+            for (int z = 0; z < map->levels(); ++z) {
+                const CellIndex cell{v.x + x, v.y + y, z};
+                if ((cell.x == a.x && cell.y == a.y && cell.z == a.z) ||
+                    (cell.x == b.x && cell.y == b.y && cell.z == b.z))
+                    continue;
+                const Eigen::Vector3d centre = map->grid().center_of(cell);
+                map->mark_free(Eigen::AlignedBox3d(centre, centre));
+            }
+    PointCloudFrame f;  // no points: the pose and the person's mask only
+    f.stamp = Timestamp::from_seconds(1.0);
+    f.body = test::pose_at(vehicle);
+    f.target.enabled = true;
+    f.target.center = person;
+    f.target.radius = 0.25;
+    f.target.height = 1.8;
+    ASSERT_EQ(map->integrate(f).status, Status::kOk);
+    ASSERT_EQ(map->voxel_state(in_box), VoxelState::kUnknown);
+    ASSERT_EQ(map->voxel_state(off_box), VoxelState::kUnknown);
+    EXPECT_TRUE(map->is_free(in_box));
+    EXPECT_TRUE(map->is_free(off_box));
+    map->set_unknown_near_radius(2.5);
+    EXPECT_TRUE(map->is_free(in_box));
+    EXPECT_FALSE(map->is_free(off_box));
+    EXPECT_FALSE(map->is_free(off_box + Eigen::Vector3d(0.1, -0.1, 0.0)));  // inflated
+    // Nearer than the configured radius a masked voxel blocks itself, as always.
+    ASSERT_TRUE(map->set_vehicle_position(in_box - Eigen::Vector3d(0.8, 0.0, 0.0)));
+    EXPECT_FALSE(map->is_free(in_box));
 }
 
 }  // namespace

@@ -119,5 +119,39 @@ TEST(TrackerDepth, ALostPersonsPredictedBoxMasksNothing) {
     EXPECT_GT(unmasked.readings_hit, 0u);
 }
 
+// With tracker_unknown_near_stop the near radius of unknown space follows the vehicle's speed:
+// unknown space it could not stop short of (the gentle brake, one replan latency, the body) is
+// not free. Without it the radius stays the map's.
+TEST(TrackerDepth, UnknownSpaceWithinTheStoppingDistanceIsNotFree) {
+    TrackerConfig config = test_config();
+    config.unknown_near_stop = true;
+    const double map_radius = config.map.unknown_near_radius;
+    EXPECT_DOUBLE_EQ(config.unknown_near_radius(0.0), map_radius);
+    const double at_3 = 0.75 * 9.0 / config.brake_accel + 3.0 * config.replan_latency_s +
+                        config.map.unknown_inflation_radius;
+    EXPECT_NEAR(config.unknown_near_radius(3.0), std::max(at_3, map_radius), 1e-12);
+    EXPECT_GT(config.unknown_near_radius(3.0), map_radius);
+    for (const bool on : {true, false}) {
+        config.unknown_near_stop = on;
+        Harness h(config);
+        h.target = [](double t) {
+            return Eigen::Vector3d(2.0 + 2.5 * std::max(0.0, t - 5.0), 0, 1);
+        };
+        start_tracking(h);
+        double widest = 0.0;
+        h.run(3.0, [&] {
+            const double radius = h.tracker().occupancy().unknown_near_radius();
+            widest = std::max(widest, radius);
+            const double speed = h.tracker().vehicle().velocity.norm();
+            EXPECT_DOUBLE_EQ(radius, on ? config.unknown_near_radius(speed) : map_radius);
+        });
+        // Following a runner at 2.5 m/s: 1.3 m of gentle brake and more.
+        if (on)
+            EXPECT_GT(widest, 1.5);
+        else
+            EXPECT_DOUBLE_EQ(widest, map_radius);
+    }
+}
+
 }  // namespace
 }  // namespace kestrel::tracker::test
