@@ -320,47 +320,69 @@ TEST(MapUnknownPolicy, InflatedNearUnknownBlocksWithinItsRadiusOnly) {
     }
 }
 
+// Marks every voxel within `cells` of the vehicle's column known free, except those holding the
+// `unknown` points.
+void mark_free_except(SmallMap& map, const Eigen::Vector3d& vehicle, int cells,
+                      std::initializer_list<Eigen::Vector3d> unknown) {
+    const CellIndex v = map.grid().cell_of(vehicle);
+    for (int x = -cells; x <= cells; ++x)
+        for (int y = -cells; y <= cells; ++y)
+            for (int z = 0; z < map.levels(); ++z) {
+                const CellIndex cell{v.x + x, v.y + y, z};
+                bool keep = false;
+                for (const Eigen::Vector3d& p : unknown) {
+                    const CellIndex u = map.grid().cell_of(p);
+                    keep = keep || (cell.x == u.x && cell.y == u.y && cell.z == u.z);
+                }
+                if (keep) continue;
+                const Eigen::Vector3d centre = map.grid().center_of(cell);
+                map.mark_free(Eigen::AlignedBox3d(centre, centre));
+            }
+}
+
+// Kestrel's policy, near unknown voxels inflated by the body radius, a 0.1 m mask margin.
+MapConfig masked_box_config() {
+    MapConfig c = query_config(UnknownPolicy::kOccupiedNearVehicle);
+    c.unknown_inflation_radius = 0.2;
+    c.target_mask_margin = 0.1;
+    return c;
+}
+
+// A frame with no points: the vehicle's pose and, when `masked`, the person's box (0.25 m
+// radius, 1.8 m tall).
+::testing::AssertionResult integrate_mask(SmallMap& map, const Eigen::Vector3d& vehicle,
+                                          const Eigen::Vector3d& person, bool masked,
+                                          double stamp_s) {
+    PointCloudFrame f;
+    f.stamp = Timestamp::from_seconds(stamp_s);
+    f.body = test::pose_at(vehicle);
+    f.target.enabled = masked;
+    f.target.center = person;
+    f.target.radius = 0.25;
+    f.target.height = 1.8;
+    if (map.integrate(f).status == Status::kOk) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "frame rejected";
+}
+
 // Unknown voxels inside the masked person's box are unknown because they were masked, not
 // because nothing looked there: they still block themselves, but not the space around them, so
 // the body-radius inflation of near unknown space does not push the vehicle off its stand-off.
 TEST(MapUnknownPolicy, UnknownInsideTheTargetBoxIsNotInflated) {
     const Eigen::Vector3d vehicle(0.05, 0.05, 1.05);
     const Eigen::Vector3d person(0.85, 0.05, 1.05);  // box half width 0.25 + 0.1 m margin
-    MapConfig c = query_config(UnknownPolicy::kOccupiedNearVehicle);
-    c.unknown_inflation_radius = 0.2;
-    c.target_mask_margin = 0.1;
-    auto map = test::make_map<SmallMap>(c, vehicle);
+    auto map = test::make_map<SmallMap>(masked_box_config(), vehicle);
     // Known free everywhere except one voxel inside the person's box and one beside the vehicle
     // as far from it (0.5 m), off the box.
     const Eigen::Vector3d in_box = person + Eigen::Vector3d(-0.3, 0.0, 0.0);
     const Eigen::Vector3d off_box = vehicle + Eigen::Vector3d(0.0, 0.5, 0.0);
-    const CellIndex a = map->grid().cell_of(in_box);
-    const CellIndex b = map->grid().cell_of(off_box);
-    const CellIndex v = map->grid().cell_of(vehicle);
-    for (int x = -20; x <= 20; ++x)
-        for (int y = -20; y <= 20; ++y)
-            for (int z = 0; z < map->levels(); ++z) {
-                const CellIndex cell{v.x + x, v.y + y, z};
-                if ((cell.x == a.x && cell.y == a.y && cell.z == a.z) ||
-                    (cell.x == b.x && cell.y == b.y && cell.z == b.z))
-                    continue;
-                const Eigen::Vector3d centre = map->grid().center_of(cell);
-                map->mark_free(Eigen::AlignedBox3d(centre, centre));
-            }
+    mark_free_except(*map, vehicle, 20, {in_box, off_box});
     const Eigen::Vector3d beside_in = in_box + Eigen::Vector3d(-0.1, 0.1, 0.0);    // 0.14 m
     const Eigen::Vector3d beside_off = off_box + Eigen::Vector3d(0.1, -0.1, 0.0);  // 0.14 m
     const auto box_at = [](const Eigen::Vector3d& p) {
         return Eigen::AlignedBox3d(p.array() - 0.02, p.array() + 0.02);
     };
     for (const bool masked : {false, true}) {
-        PointCloudFrame f;  // no points: the pose and the person's mask only
-        f.stamp = Timestamp::from_seconds(masked ? 2.0 : 1.0);
-        f.body = test::pose_at(vehicle);
-        f.target.enabled = masked;
-        f.target.center = person;
-        f.target.radius = 0.25;
-        f.target.height = 1.8;
-        ASSERT_EQ(map->integrate(f).status, Status::kOk);
+        ASSERT_TRUE(integrate_mask(*map, vehicle, person, masked, masked ? 2.0 : 1.0));
         ASSERT_EQ(map->voxel_state(in_box), VoxelState::kUnknown);
         // Each unknown voxel blocks itself either way.
         EXPECT_FALSE(map->is_free(in_box)) << masked;
@@ -381,35 +403,13 @@ TEST(MapUnknownPolicy, UnknownInsideTheTargetBoxIsNotInflated) {
 TEST(MapUnknownPolicy, AWidenedNearRadiusLeavesThePersonsMaskedBoxAlone) {
     const Eigen::Vector3d vehicle(0.05, 0.05, 1.05);
     const Eigen::Vector3d person(2.05, 0.05, 1.05);
-    MapConfig c = query_config(UnknownPolicy::kOccupiedNearVehicle);
-    c.unknown_inflation_radius = 0.2;
-    c.target_mask_margin = 0.1;
-    auto map = test::make_map<SmallMap>(c, vehicle);
+    auto map = test::make_map<SmallMap>(masked_box_config(), vehicle);
     // Known free everywhere but one voxel inside the person's box and one off it, both 1.7 m
     // from the vehicle: beyond the configured radius, within the widened one.
     const Eigen::Vector3d in_box = person + Eigen::Vector3d(-0.3, 0.0, 0.0);
     const Eigen::Vector3d off_box = vehicle + Eigen::Vector3d(0.0, 1.7, 0.0);
-    const CellIndex a = map->grid().cell_of(in_box);
-    const CellIndex b = map->grid().cell_of(off_box);
-    const CellIndex v = map->grid().cell_of(vehicle);
-    for (int x = -25; x <= 25; ++x)
-        for (int y = -25; y <= 25; ++y)
-            for (int z = 0; z < map->levels(); ++z) {
-                const CellIndex cell{v.x + x, v.y + y, z};
-                if ((cell.x == a.x && cell.y == a.y && cell.z == a.z) ||
-                    (cell.x == b.x && cell.y == b.y && cell.z == b.z))
-                    continue;
-                const Eigen::Vector3d centre = map->grid().center_of(cell);
-                map->mark_free(Eigen::AlignedBox3d(centre, centre));
-            }
-    PointCloudFrame f;  // no points: the pose and the person's mask only
-    f.stamp = Timestamp::from_seconds(1.0);
-    f.body = test::pose_at(vehicle);
-    f.target.enabled = true;
-    f.target.center = person;
-    f.target.radius = 0.25;
-    f.target.height = 1.8;
-    ASSERT_EQ(map->integrate(f).status, Status::kOk);
+    mark_free_except(*map, vehicle, 25, {in_box, off_box});
+    ASSERT_TRUE(integrate_mask(*map, vehicle, person, true, 1.0));
     ASSERT_EQ(map->voxel_state(in_box), VoxelState::kUnknown);
     ASSERT_EQ(map->voxel_state(off_box), VoxelState::kUnknown);
     EXPECT_TRUE(map->is_free(in_box));
