@@ -122,12 +122,11 @@ typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::near_only(std::int
                                                                         ColumnBits bits,
                                                                         double radius) const {
     ColumnBits blocked = 0;
-    const double r = radius;
     while (bits != 0) {
         const auto z = static_cast<std::int32_t>(__builtin_ctzll(bits));
         bits &= static_cast<ColumnBits>(bits - 1);
         if (rolling_map_detail::squared_distance(grid_.center_of(CellIndex{x, y, z}),
-                                                 vehicle_position_) <= r * r)
+                                                 vehicle_position_) <= radius * radius)
             blocked |= static_cast<ColumnBits>(ColumnBits{1} << z);
     }
     return blocked;

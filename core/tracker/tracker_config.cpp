@@ -81,6 +81,7 @@ BrakeConfig TrackerConfig::brakes() const {
 }
 
 double TrackerConfig::unknown_near_radius(double speed) const {
+    if (!unknown_near_stop) return map.unknown_near_radius;
     // The gentle brake (braking.cpp) decelerates over 1.5 v / a and covers half of v times that.
     // (Sized by the hardest brake instead, it measured worse: docs/benchmarks.md, session 18.)
     const double stop = 0.75 * speed * speed / brake_accel;

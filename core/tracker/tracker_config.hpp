@@ -68,9 +68,10 @@ struct TrackerConfig {
     Status validate() const;
     // Every brake the tracker plans: this deceleration, never above the back-end's a_max.
     BrakeConfig brakes() const;
-    // With unknown_near_stop, how far around the vehicle unknown space is not free at `speed`:
+    // How far around the vehicle unknown space is not free at `speed`: with unknown_near_stop
     // the gentle brake's distance, the distance flown over one replan latency before a brake
-    // can start, and the body's unknown inflation; never less than the map's near radius.
+    // can start, and the body's unknown inflation, never less than the map's near radius;
+    // without it the map's near radius.
     double unknown_near_radius(double speed) const;
 };
 

@@ -54,8 +54,7 @@ void Tracker<Caps>::on_vehicle_state(const hal::VehicleState& state) {
     // The window follows the vehicle whether or not depth frames arrive.
     map_.recenter(state.position);
     map_.set_vehicle_position(state.position);
-    if (config_.unknown_near_stop)
-        map_.set_unknown_near_radius(config_.unknown_near_radius(state.velocity.norm()));
+    map_.set_unknown_near_radius(config_.unknown_near_radius(state.velocity.norm()));
 }
 
 template <typename Caps>
