@@ -250,10 +250,15 @@ TEST(FaultMission, PlannerFailureIsCountedAndFlownSafely) {
         EXPECT_FALSE(t.t > 1.0 && t.t < 3.0)
             << "transition to " << to_string(t.to) << " at " << t.t;
     }
-    // After the window the tracker plans again (any EMERGENCY on the way recovers).
-    EXPECT_GT(r.plans_committed, 20u);
-    ASSERT_FALSE(r.faults.transitions.empty());
-    EXPECT_EQ(r.faults.transitions.back().to, TrackerState::kTracking);
+    // After the window the tracker plans again: it leaves the window TRACKING, and commits
+    // more plans than the 19 cycles before the window could. (An ordinary collision-ahead brake
+    // may follow later, for an obstacle newly seen.)
+    EXPECT_GT(r.plans_committed, 30u) << r.plans_committed;
+    TrackerState at_window_end = TrackerState::kIdle;
+    for (const FaultTransition& t : r.faults.transitions) {
+        if (t.t <= 3.0) at_window_end = t.to;
+    }
+    EXPECT_EQ(at_window_end, TrackerState::kTracking) << transitions_text(r);
 }
 
 TEST(FaultMission, FaultsAreReproducibleAndReported) {
