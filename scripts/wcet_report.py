@@ -67,13 +67,14 @@ def main(results_path, out_path):
         # stand-off and the retreat plan one hybrid A* budget and one back-end budget, the
         # grid search (the re-location's with the repair's bridges, or the guided plan's) one
         # grid budget. Up to two corridors (the retreat plan; a failed join). One safe-stop
-        # check, of the plan that is committed.
+        # check, of the plan that is committed. The near-unknown layer is rebuilt once, when
+        # the cycle starts (the other fixtures build theirs in setup).
         search = max(ir(b, "search_budget") or 0, ir(b, "grid_relocate") or 0,
                      ir(b, "grid_guided") or 0)
-        out["plan"] = ("max(search_budget, grid_relocate, grid_guided) + 2 x corridor + backend"
-                       " + safe_stop",
-                       search + 2 * (ir(b, "corridor") or 0) + (ir(b, "backend") or 0) +
-                       (ir(b, "safe_stop") or 0))
+        out["plan"] = ("unknown_layer + max(search_budget, grid_relocate, grid_guided)"
+                       " + 2 x corridor + backend + safe_stop",
+                       (ir(b, "unknown_layer") or 0) + search + 2 * (ir(b, "corridor") or 0) +
+                       (ir(b, "backend") or 0) + (ir(b, "safe_stop") or 0))
         return out
 
     failed = []
@@ -98,7 +99,9 @@ def main(results_path, out_path):
     w("  build.")
     w("- The plan task is composed of its stages' worst cases: a cycle tracks, tracks guided along")
     w("  a grid path (stuck far from the target) or re-locates, and every plan it tries shares one")
-    w("  hybrid A*, one grid A* and one back-end budget, so the worst cycle is one search, guided")
+    w("  hybrid A*, one grid A* and one back-end budget, so the worst cycle is one rebuild of the")
+    w("  near-unknown layer (at the cycle's start; every unknown column within the near radius")
+    w("  at the top speed), one search, guided")
     w("  grid search or re-location, two corridors, one back-end call at its budget and the")
     w("  safe-stop check of the plan it commits (brakes from its end and from every earlier")
     w("  point tried, all failing). The safety checks of a cycle (the committed trajectory and")

@@ -2,8 +2,9 @@
 // that rolls with the vehicle in x and y (ring-buffer indexing: re-centring copies nothing and
 // voxels that scroll out are cleared) over a fixed height band. Per voxel it keeps quantized
 // log-odds (1 byte), the number of occupied voxels within the vehicle radius (the inflated
-// layer, kept incrementally, 2 bytes) and a per-frame stamp (1 byte); per column it keeps two
-// bit masks over z (inflated, unknown) that make box queries a few dozen word tests.
+// layer, kept incrementally, 2 bytes) and a per-frame stamp (1 byte); per column it keeps three
+// bit masks over z (inflated, unknown, blocked by near unknown space) that make box queries a
+// few dozen word tests.
 //
 // Unknown space (UnknownPolicy, default kOccupiedNearVehicle):
 //   Treating unknown as free (the authors' code) lets the planner cut through space occluded
@@ -50,6 +51,14 @@ inline constexpr std::int32_t kMergeWidth = 2 * kMaxRangeCells + 1;
 inline constexpr std::size_t kMergeCells =
     static_cast<std::size_t>(kMergeWidth) * kMergeWidth * kMergeWidth;
 
+// The work of the near-unknown layer's last rebuild (rolling_map_unknown_impl.hpp).
+struct UnknownLayerStats {
+    std::uint64_t rebuilds = 0;        // since init
+    std::uint32_t source_columns = 0;  // columns scanned for near unknown voxels
+    std::uint32_t spread_columns = 0;  // of those, columns whose voxels block their kernel
+    std::uint32_t kernel_columns = 0;  // columns of the kernel spread from each
+};
+
 template <std::size_t CellsXY, std::size_t CellsZ, std::size_t MaxRays>
 class RollingMap final : public OccupancyQuery {
     static_assert(CellsXY >= 8 && (CellsXY & (CellsXY - 1)) == 0, "CellsXY: a power of two");
@@ -89,7 +98,10 @@ class RollingMap final : public OccupancyQuery {
     // Widens the near radius of unknown space (never below the configured one), e.g. to the
     // vehicle's stopping distance: unknown space it could not stop short of is not free.
     void set_unknown_near_radius(double radius) {
-        near_radius_ = radius > config_.unknown_near_radius ? radius : config_.unknown_near_radius;
+        const double widened =
+            radius > config_.unknown_near_radius ? radius : config_.unknown_near_radius;
+        if (widened != near_radius_) unknown_layer_stale_ = true;
+        near_radius_ = widened;
     }
     double unknown_near_radius() const { return near_radius_; }
 
@@ -121,6 +133,11 @@ class RollingMap final : public OccupancyQuery {
     // Distance from `p` to the nearest occupied voxel centre within `max_radius` (at most 10
     // cells), or +infinity when there is none (or `p` is outside).
     double nearest_occupied_distance(const Eigen::Vector3d& p, double max_radius) const;
+    // Rebuilds the near-unknown layer if anything it depends on changed (every query does this
+    // first; the tracker calls it at the start of a planning cycle, so the work is done there,
+    // once, and not inside whichever query comes first).
+    void refresh_unknown_layer() const;
+    const UnknownLayerStats& unknown_layer_stats() const { return unknown_layer_stats_; }
 
     // Cell-level access (tests, tools). Cells outside the window report kOutside / 0.
     bool in_window(const CellIndex& c) const {
@@ -170,9 +187,7 @@ class RollingMap final : public OccupancyQuery {
     void clear_columns(const Clip& leaving);
     void inflate_into(const Clip& source, const Clip& target);
     bool unknown_blocks(const CellIndex& c) const;
-    bool near_unknown_reaches(const CellIndex& lo, const CellIndex& hi) const;
     ColumnBits near_only(std::int32_t x, std::int32_t y, ColumnBits bits, double radius) const;
-    bool within_near_radius(const CellIndex& lo, const CellIndex& hi) const;
     // Levels of column (x, y) inside the last frame's target box (0 outside it or without one).
     ColumnBits target_levels(std::int32_t x, std::int32_t y) const;
     void note_target_box(bool enabled, const Eigen::AlignedBox3d& box);
@@ -203,6 +218,13 @@ class RollingMap final : public OccupancyQuery {
     std::array<std::uint16_t, kVoxels> inflation_count_{};
     std::array<ColumnBits, kColumns> inflated_bits_{};  // inflation count > 0
     std::array<ColumnBits, kColumns> unknown_bits_{};   // never observed
+    // The cells near unknown space blocks (rolling_map_unknown_impl.hpp): a cache, rebuilt by
+    // the first query after anything it depends on changed, hence mutable. Only the columns of
+    // unknown_layer_clip_ (global cells) can hold bits.
+    mutable std::array<ColumnBits, kColumns> near_unknown_bits_{};
+    mutable Clip unknown_layer_clip_{0, 0, 0, 0};
+    mutable bool unknown_layer_stale_ = true;
+    mutable UnknownLayerStats unknown_layer_stats_;
     ColumnBits plane_bits_ = 0;  // levels blocked by ground/ceiling planes (with the radius)
     ColumnBits band_bits_ = 0;   // levels in the band
 
@@ -242,4 +264,5 @@ class RollingMap final : public OccupancyQuery {
 
 #include "map/rolling_map_integrate_impl.hpp"
 #include "map/rolling_map_query_impl.hpp"
+#include "map/rolling_map_unknown_impl.hpp"
 #include "map/rolling_map_update_impl.hpp"

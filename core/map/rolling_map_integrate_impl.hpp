@@ -1,6 +1,6 @@
 #pragma once
 
-// RollingMap, part 3 of 3: integrating depth images and point clouds. Included at the end of
+// RollingMap, part 3 of 4: integrating depth images and point clouds. Included at the end of
 // rolling_map.hpp; do not include directly.
 //
 // A frame is integrated in three passes, so that each voxel changes at most once per frame per
@@ -206,6 +206,7 @@ void RollingMap<N, Z, R>::guard_neighbours(const CellIndex& e, std::uint8_t hit_
 template <std::size_t N, std::size_t Z, std::size_t R>
 void RollingMap<N, Z, R>::note_target_box(bool enabled, const Eigen::AlignedBox3d& box) {
     target_box_valid_ = enabled && box.min().allFinite() && box.max().allFinite();
+    unknown_layer_stale_ = true;
     if (!target_box_valid_) return;
     target_lo_ = grid_.cell_of(box.min());
     target_hi_ = grid_.cell_of(box.max());
@@ -233,6 +234,7 @@ void RollingMap<N, Z, R>::end_frame(Timestamp stamp, const Eigen::Vector3d& body
     }
     last_stamp_ = stamp;
     has_frame_ = true;
+    if (body_position != vehicle_position_) unknown_layer_stale_ = true;
     vehicle_position_ = body_position;
     report.status = report.rays_over_budget > 0 ? Status::kBudgetExhausted : Status::kOk;
 }

@@ -1,6 +1,6 @@
 #pragma once
 
-// RollingMap, part 1 of 3: initialization, voxel writes, the incremental inflated layer and
+// RollingMap, part 1 of 4: initialization, voxel writes, the incremental inflated layer and
 // rolling. Included at the end of rolling_map.hpp; do not include directly.
 
 #include <algorithm>
@@ -49,6 +49,7 @@ Status RollingMap<N, Z, R>::init(const MapConfig& config, const Eigen::Vector3d&
         if (below_ground || above_ceiling) plane_bits_ |= level_range(k, k);
     }
     clear_storage();
+    unknown_layer_stats_ = UnknownLayerStats();
     merge_hit_.fill(0);
     merge_clear_.fill(0);
     ray_count_ = 0;
@@ -73,6 +74,7 @@ void RollingMap<N, Z, R>::clear_storage() {
     inflated_bits_.fill(0);
     unknown_bits_.fill(band_bits_);
     target_box_valid_ = false;
+    unknown_layer_stale_ = true;
 }
 
 template <std::size_t N, std::size_t Z, std::size_t R>
@@ -81,6 +83,7 @@ void RollingMap<N, Z, R>::set_voxel(const CellIndex& c, std::size_t v, std::int8
     if (old == value) return;
     if (old == LogOddsTable::kUnknown) {
         unknown_bits_[v / Z] &= static_cast<ColumnBits>(~(ColumnBits{1} << c.z));
+        unknown_layer_stale_ = true;
     }
     voxels_[v].log_odds = value;
     const bool was_occupied = table_.is_occupied(old);
@@ -119,6 +122,7 @@ void RollingMap<N, Z, R>::apply_kernel(const CellIndex& c, int delta, const Clip
 template <std::size_t N, std::size_t Z, std::size_t R>
 void RollingMap<N, Z, R>::clear_columns(const Clip& leaving) {
     const Clip window = window_clip();
+    unknown_layer_stale_ = true;  // the columns change places and become unknown
     for (std::int32_t y = leaving.y0; y < leaving.y1; ++y) {
         for (std::int32_t x = leaving.x0; x < leaving.x1; ++x) {
             const std::size_t base = column_index(x, y) * Z;
@@ -219,6 +223,7 @@ bool RollingMap<N, Z, R>::recenter(const Eigen::Vector3d& center) {
 template <std::size_t N, std::size_t Z, std::size_t R>
 bool RollingMap<N, Z, R>::set_vehicle_position(const Eigen::Vector3d& position) {
     if (!is_sane_point(position)) return false;
+    if (position != vehicle_position_) unknown_layer_stale_ = true;
     vehicle_position_ = position;
     return true;
 }

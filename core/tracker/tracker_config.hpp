@@ -71,7 +71,7 @@ struct TrackerConfig {
     // How far around the vehicle unknown space is not free at `speed`: with unknown_near_stop
     // the gentle brake's distance, the distance flown over one replan latency before a brake
     // can start, and the body's unknown inflation, never less than the map's near radius;
-    // without it the map's near radius.
+    // without it the map's near radius. Speeds above the search's max_speed count as it.
     double unknown_near_radius(double speed) const;
 };
 

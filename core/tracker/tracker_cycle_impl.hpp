@@ -19,6 +19,9 @@ const CycleStatus& Tracker<Caps>::plan_cycle(Timestamp now) {
     committed_.advance(now);
     pipeline_.begin_cycle();  // one work budget for every plan this cycle tries
 
+    // Every query of the cycle sees one map: the layer of near unknown space is rebuilt here,
+    // once (the timing budget counts it so), not in whichever check comes first.
+    map_.refresh_unknown_layer();
     CollisionCheck check;
     const FencedMap fenced(map_, fence());
     if (airborne_state() && state_ != TrackerState::kTakeoff && committed_.covers(now)) {

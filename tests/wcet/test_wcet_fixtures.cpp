@@ -153,6 +153,20 @@ TEST(WcetFixtures, SafeStopTriesEveryBrakeAndFindsNone) {
     EXPECT_GT(r.counter("samples").value, brakes.value * 600);
 }
 
+// One rebuild of the near-unknown layer with every column of the near disc unknown: each one
+// scanned spreads the kernel (the most work a rebuild at the flight near radius can do).
+TEST(WcetFixtures, UnknownLayerRebuildSpreadsFromEveryNearColumn) {
+    const FixtureReport r = run_fixture("unknown_layer");
+    expect_within_budgets(r);
+    EXPECT_EQ(r.status, "rebuilt");
+    EXPECT_EQ(r.counter("rebuilds").value, 1);
+    const WorkCounter spread = r.counter("spread_columns");
+    // The scanned square's corners lie beyond the near radius: about pi / 4 of it spreads.
+    EXPECT_GT(spread.value, spread.budget * 6 / 10);
+    EXPECT_GT(spread.budget, 5000) << "thousands of columns lie within the top speed's radius";
+    EXPECT_GT(r.counter("kernel_columns").value, 20);
+}
+
 TEST(WcetFixtures, SchedulerWorstTickHasEveryTaskDue) {
     const FixtureReport r = run_fixture("scheduler");
     expect_within_budgets(r);
