@@ -47,6 +47,7 @@ MapConfig MapConfig::from_params(const Params& params) {
                                : 0;
     c.inflation_radius = params.map_inflation_radius;
     c.target_mask_margin = params.map_target_mask_margin;
+    c.target_mask_endpoints = params.map_target_mask_endpoints;
     c.free_bubble_radius = params.map_free_bubble_radius;
     c.unknown_policy = static_cast<UnknownPolicy>(params.map_unknown_policy);
     c.unknown_near_radius = params.map_unknown_near_radius;

@@ -43,6 +43,7 @@ struct MapConfig {
     std::size_t max_rays_per_frame = 0;  // 0: the map instantiation's capacity
     double inflation_radius = 0.35;
     double target_mask_margin = 0.3;
+    bool target_mask_endpoints = false;
     double free_bubble_radius = 1.0;
     UnknownPolicy unknown_policy = UnknownPolicy::kOccupiedNearVehicle;
     double unknown_near_radius = 1.0;

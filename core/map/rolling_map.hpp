@@ -20,9 +20,10 @@
 //   the near region mostly known, so sideways planning still works: the known-free bubble at
 //   take-off (free_bubble_radius, default 1.0 m = the near radius) and the fact that space
 //   beside the vehicle was in front of it, and observed, a moment earlier. A near unknown
-//   voxel blocks every cell within unknown_inflation_radius of it (the body radius, 0.2 m, on
-//   every board): the body, not only its centre, keeps out of unseen space. Unknown voxels
-//   inside the last frame's target box are masked, not unseen: they block only themselves.
+//   voxel blocks every cell within unknown_inflation_radius of it (0.25 m on every board, the
+//   body radius and half a voxel): the body, not only its centre, keeps out of unseen space.
+//   Unknown voxels inside the last frame's target box are masked, not unseen: they block only
+//   themselves (with target_mask_endpoints, only those within the person's own radius).
 //   (clear_footprint, off on every board, frees the unknown voxels inside the body at each
 //   frame.)
 //   Trajectory validation should still check the committed trajectory against this map.
@@ -191,6 +192,7 @@ class RollingMap final : public OccupancyQuery {
     // Levels of column (x, y) inside the last frame's target box (0 outside it or without one).
     ColumnBits target_levels(std::int32_t x, std::int32_t y) const;
     void note_target_box(bool enabled, const Eigen::AlignedBox3d& box);
+    Eigen::AlignedBox3d exempt_box(const Eigen::AlignedBox3d& masked) const;
 
     // rolling_map_integrate_impl.hpp
     bool accept_frame(Timestamp stamp, const BodyPose& body, const Eigen::Isometry3d& extrinsic,
@@ -202,6 +204,8 @@ class RollingMap final : public OccupancyQuery {
     // box (`entry` of the way along `ray`, which is `range` long), never beyond max_range.
     void add_masked_reading(const Eigen::Vector3d& ray, double range, double entry,
                             IntegrationReport& report);
+    double endpoint_mask_entry(const TargetMask& target, const Eigen::Vector3d& endpoint,
+                               double range) const;
     CellIndex ray_end_cell(std::uint32_t ray) const;  // a rays_ entry's endpoint cell
     void cast_rays(IntegrationReport& report);
     void guard_neighbours(const CellIndex& e, std::uint8_t hit_code, std::uint8_t guard_code);

@@ -108,6 +108,18 @@ void RollingMap<N, Z, R>::add_masked_reading(const Eigen::Vector3d& ray, double 
         add_reading(sensor_origin_ + ray * (clear / range), false, report);
 }
 
+// map_target_mask_endpoints: a reading ending on the person clears its ray up to a voxel
+// diagonal short of the endpoint (so the person's own voxel takes no miss); -1 when the reading
+// is not on the person.
+template <std::size_t N, std::size_t Z, std::size_t R>
+double RollingMap<N, Z, R>::endpoint_mask_entry(const TargetMask& target,
+                                                const Eigen::Vector3d& endpoint,
+                                                double range) const {
+    if (!on_target(target, config_.target_mask_margin, endpoint)) return -1.0;
+    const double short_of = 1.7320508075688772 * grid_.resolution();
+    return std::max(range - short_of, 0.0) / range;
+}
+
 template <std::size_t N, std::size_t Z, std::size_t R>
 CellIndex RollingMap<N, Z, R>::ray_end_cell(std::uint32_t ray) const {
     const std::uint32_t index = ray & ~rolling_map_detail::kRayHitFlag;
@@ -203,6 +215,17 @@ void RollingMap<N, Z, R>::guard_neighbours(const CellIndex& e, std::uint8_t hit_
     }
 }
 
+// The unknown voxels exempt from inflation and widening: the masked box, or with
+// map_target_mask_endpoints only the person's own radius (the margin round them is observed).
+template <std::size_t N, std::size_t Z, std::size_t R>
+Eigen::AlignedBox3d RollingMap<N, Z, R>::exempt_box(const Eigen::AlignedBox3d& masked) const {
+    if (!config_.target_mask_endpoints) return masked;
+    Eigen::AlignedBox3d exempt = masked;
+    exempt.min().template head<2>().array() += config_.target_mask_margin;
+    exempt.max().template head<2>().array() -= config_.target_mask_margin;
+    return exempt;
+}
+
 template <std::size_t N, std::size_t Z, std::size_t R>
 void RollingMap<N, Z, R>::note_target_box(bool enabled, const Eigen::AlignedBox3d& box) {
     target_box_valid_ = enabled && box.min().allFinite() && box.max().allFinite();
@@ -259,7 +282,7 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const DepthFrame& frame) {
     const ImageMask mask = project_target_mask(frame.target, config_.target_mask_margin,
                                                camera_to_world, k, frame.width, frame.height);
     const Eigen::AlignedBox3d masked_box = target_box(frame.target, config_.target_mask_margin);
-    note_target_box(frame.target.enabled, masked_box);
+    note_target_box(frame.target.enabled, exempt_box(masked_box));
     const Eigen::Matrix3d rotation = camera_to_world.linear();
     const Eigen::Vector3d origin = camera_to_world.translation();
     begin_frame(origin);
@@ -295,7 +318,9 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const DepthFrame& frame) {
                 // that plane lies well short of the box's near side, and the voxels in between
                 // stayed unknown.
                 const Eigen::Vector3d ray = rotation * point;
-                const double entry = segment_box_entry(masked_box, origin, ray);
+                const double entry = config_.target_mask_endpoints
+                                         ? endpoint_mask_entry(frame.target, origin + ray, range)
+                                         : segment_box_entry(masked_box, origin, ray);
                 if (entry >= 0.0) {
                     add_masked_reading(ray, range, entry, report);
                     continue;
@@ -329,7 +354,7 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const PointCloudFrame& frame) {
                       sensor_to_world))
         return report;
     const Eigen::AlignedBox3d masked_box = target_box(frame.target, config_.target_mask_margin);
-    note_target_box(frame.target.enabled, masked_box);
+    note_target_box(frame.target.enabled, exempt_box(masked_box));
     const Eigen::Matrix3d rotation = sensor_to_world.linear();
     const Eigen::Vector3d origin = sensor_to_world.translation();
     begin_frame(origin);
@@ -348,7 +373,13 @@ IntegrationReport RollingMap<N, Z, R>::integrate(const PointCloudFrame& frame) {
             continue;
         }
         const Eigen::Vector3d world = rotation * point + origin;
-        if (frame.target.enabled && masked_box.contains(world)) {
+        if (frame.target.enabled && config_.target_mask_endpoints) {
+            const double entry = endpoint_mask_entry(frame.target, world, range);
+            if (entry >= 0.0) {
+                add_masked_reading(world - origin, range, entry, report);
+                continue;
+            }
+        } else if (frame.target.enabled && masked_box.contains(world)) {
             const Eigen::Vector3d ray = world - origin;
             add_masked_reading(ray, range,
                                std::max(segment_box_entry(masked_box, origin, ray), 0.0), report);

@@ -15,6 +15,13 @@ Eigen::AlignedBox3d target_box(const TargetMask& target, double margin) {
     return Eigen::AlignedBox3d(target.center - half, target.center + half);
 }
 
+bool on_target(const TargetMask& target, double margin, const Eigen::Vector3d& p) {
+    const double reach = target.radius + margin;
+    const double half_height = 0.5 * target.height + margin;
+    return (p - target.center).head<2>().squaredNorm() <= reach * reach &&
+           std::fabs(p.z() - target.center.z()) <= half_height;
+}
+
 double segment_box_entry(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
                          const Eigen::Vector3d& delta) {
     double enter = 0.0;

@@ -16,6 +16,10 @@ namespace kestrel::map {
 // The target's box in the world: half width radius + margin, height + 2 margin.
 Eigen::AlignedBox3d target_box(const TargetMask& target, double margin);
 
+// Whether `p` lies on the target: within radius + margin of its vertical axis and its height
+// grown by the margin (the mask of map_target_mask_endpoints).
+bool on_target(const TargetMask& target, double margin, const Eigen::Vector3d& p);
+
 // Where the segment origin + s delta (s in [0, 1]) first meets `box`: that s, 0 when `origin`
 // is inside, negative when the segment misses the box.
 double segment_box_entry(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,

@@ -22,6 +22,8 @@
     X(double, map_inflation_radius, 0.35, 0.0, 1.0,                                               \
       "inflation: vehicle radius + half a voxel diagonal + tracking margin, m")                   \
     X(double, map_target_mask_margin, 0.3, 0.0, 5.0, "margin around the target's box, m")         \
+    X(bool, map_target_mask_endpoints, false, 0, 1,                                               \
+      "mask only readings ending on the target (its radius + margin), cleared to the endpoint")   \
     X(double, map_free_bubble_radius, 1.0, 0.0, 5.0, "known-free sphere at take-off, m")          \
     X(int, map_unknown_policy, 2, 0, 2,                                                           \
       "unknown space: 0 free, 1 occupied, 2 occupied near the vehicle only")                      \
