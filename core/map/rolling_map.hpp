@@ -23,10 +23,10 @@
 //   voxel blocks every cell within unknown_inflation_radius of it (0.25 m on every board, the
 //   body radius and half a voxel): the body, not only its centre, keeps out of unseen space.
 //   Unknown voxels inside the last frame's target box are masked, not unseen: they block only
-//   themselves (with target_mask_endpoints, only those within the person's own radius).
-//   (clear_footprint, off on every board, frees the unknown voxels inside the body at each
-//   frame.)
-//   Trajectory validation should still check the committed trajectory against this map.
+//   themselves (with target_mask_endpoints, only those within the person's own radius
+//   horizontally). (clear_footprint, off on every board, frees the unknown voxels inside the body
+//   at each frame.) Trajectory validation should still check the committed trajectory against this
+//   map.
 #pragma once
 
 #include <Eigen/Core>
@@ -58,6 +58,7 @@ struct UnknownLayerStats {
     std::uint32_t source_columns = 0;  // columns scanned for near unknown voxels
     std::uint32_t spread_columns = 0;  // of those, columns whose voxels block their kernel
     std::uint32_t kernel_columns = 0;  // columns of the kernel spread from each
+    std::uint32_t distance_tests = 0;  // voxel-to-vehicle distances computed
 };
 
 template <std::size_t CellsXY, std::size_t CellsZ, std::size_t MaxRays>
@@ -223,8 +224,9 @@ class RollingMap final : public OccupancyQuery {
     std::array<ColumnBits, kColumns> inflated_bits_{};  // inflation count > 0
     std::array<ColumnBits, kColumns> unknown_bits_{};   // never observed
     // The cells near unknown space blocks (rolling_map_unknown_impl.hpp): a cache, rebuilt by
-    // the first query after anything it depends on changed, hence mutable. Only the columns of
-    // unknown_layer_clip_ (global cells) can hold bits.
+    // the first query after anything it depends on changed, hence mutable (so queries must not
+    // run on two threads at once; only the planning lane uses the tracker's map). Only the
+    // columns of unknown_layer_clip_ (global cells) can hold bits.
     mutable std::array<ColumnBits, kColumns> near_unknown_bits_{};
     mutable Clip unknown_layer_clip_{0, 0, 0, 0};
     mutable bool unknown_layer_stale_ = true;

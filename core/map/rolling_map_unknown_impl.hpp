@@ -25,6 +25,7 @@ typename RollingMap<N, Z, R>::ColumnBits RollingMap<N, Z, R>::near_only(std::int
                                                                         double radius) const {
     if (bits == 0) return 0;
     const auto within = [&](std::int32_t z) {
+        ++unknown_layer_stats_.distance_tests;
         return rolling_map_detail::squared_distance(grid_.center_of(CellIndex{x, y, z}),
                                                     vehicle_position_) <= radius * radius;
     };
@@ -61,6 +62,7 @@ void RollingMap<N, Z, R>::refresh_unknown_layer() const {
     ++stats.rebuilds;
     stats.source_columns = 0;
     stats.spread_columns = 0;
+    stats.distance_tests = 0;
     stats.kernel_columns =
         static_cast<std::uint32_t>(unknown_kernel_.columns_end() - unknown_kernel_.columns_begin());
     if (!initialized_ || config_.unknown_policy != UnknownPolicy::kOccupiedNearVehicle) return;
@@ -79,7 +81,8 @@ void RollingMap<N, Z, R>::refresh_unknown_layer() const {
         Clip{std::max(source.x0 - reach, window.x0), std::min(source.x1 + reach, window.x1),
              std::max(source.y0 - reach, window.y0), std::min(source.y1 + reach, window.y1)};
 
-    std::array<ColumnBits, 12> grown{};  // the near levels grown by 0..reach levels
+    // The near levels grown by 0..reach levels (MapConfig::validate keeps reach <= 10).
+    std::array<ColumnBits, 12> grown{};
     const auto last_grown = static_cast<std::size_t>(std::min<std::int32_t>(reach, 11));
     for (std::int32_t y = source.y0; y < source.y1; ++y) {
         for (std::int32_t x = source.x0; x < source.x1; ++x) {

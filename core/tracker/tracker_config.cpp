@@ -80,13 +80,15 @@ BrakeConfig TrackerConfig::brakes() const {
     return brake;
 }
 
+double TrackerConfig::top_speed() const { return std::max(search.max_speed, backend.max_speed); }
+
 double TrackerConfig::unknown_near_radius(double speed) const {
     if (!unknown_near_stop) return map.unknown_near_radius;
     // The gentle brake (braking.cpp) decelerates over 1.5 v / a and covers half of v times that.
     // (Sized by the hardest brake instead, it measured worse: docs/benchmarks.md, session 18.)
     // Above the fastest a plan flies (a gust, an estimator's jump) no plan validates anyway;
     // the cap bounds the near-unknown layer's work at its measured worst case (timing budget).
-    speed = std::min(speed, search.max_speed);
+    speed = std::min(speed, top_speed());
     const double stop = 0.75 * speed * speed / brake_accel;
     return std::max(map.unknown_near_radius,
                     stop + speed * replan_latency_s + map.unknown_inflation_radius);

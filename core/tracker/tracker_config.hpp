@@ -71,8 +71,10 @@ struct TrackerConfig {
     // How far around the vehicle unknown space is not free at `speed`: with unknown_near_stop
     // the gentle brake's distance, the distance flown over one replan latency before a brake
     // can start, and the body's unknown inflation, never less than the map's near radius;
-    // without it the map's near radius. Speeds above the search's max_speed count as it.
+    // without it the map's near radius. Speeds above top_speed() count as it.
     double unknown_near_radius(double speed) const;
+    // The fastest any plan flies: the search's and the back-end's speed limits.
+    double top_speed() const;
 };
 
 }  // namespace kestrel::tracker

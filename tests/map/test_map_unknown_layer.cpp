@@ -125,9 +125,15 @@ TEST(MapUnknownLayer, EqualsBruteForceThroughFramesMovesRollsAndWrites) {
             case 2:
                 map->set_unknown_near_radius(rng.uniform(0.5, 3.0));
                 break;
-            case 3:  // a roll of up to 8 cells each way
-                ASSERT_TRUE(map->recenter(
-                    centre + Eigen::Vector3d(rng.uniform(-0.8, 0.8), rng.uniform(-0.8, 0.8), 0.0)));
+            case 3:  // a roll of up to 8 cells each way, or a jump of a whole window
+                if (step == 18) {
+                    ASSERT_TRUE(map->recenter(centre + Eigen::Vector3d(9.0, 0.0, 0.0)));
+                    masked.valid = false;  // nothing survives a jump, the masked box neither
+                } else {
+                    ASSERT_TRUE(
+                        map->recenter(centre + Eigen::Vector3d(rng.uniform(-0.8, 0.8),
+                                                               rng.uniform(-0.8, 0.8), 0.0)));
+                }
                 ASSERT_TRUE(map->set_vehicle_position(map->bounds().center() +
                                                       Eigen::Vector3d(0.0, 0.0, -0.3)));
                 break;

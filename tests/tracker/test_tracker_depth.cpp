@@ -132,7 +132,7 @@ TEST(TrackerDepth, UnknownSpaceWithinTheStoppingDistanceIsNotFree) {
     EXPECT_NEAR(config.unknown_near_radius(3.0), std::max(at_3, map_radius), 1e-12);
     EXPECT_GT(config.unknown_near_radius(3.0), map_radius);
     // Faster than any plan flies counts as the top speed: the layer's worst case is bounded.
-    const double top = config.search.max_speed;
+    const double top = config.top_speed();
     EXPECT_GT(config.unknown_near_radius(top), config.unknown_near_radius(0.9 * top));
     EXPECT_DOUBLE_EQ(config.unknown_near_radius(3.0 * top), config.unknown_near_radius(top));
     for (const bool on : {true, false}) {

@@ -153,18 +153,21 @@ TEST(WcetFixtures, SafeStopTriesEveryBrakeAndFindsNone) {
     EXPECT_GT(r.counter("samples").value, brakes.value * 600);
 }
 
-// One rebuild of the near-unknown layer with every column of the near disc unknown: each one
-// scanned spreads the kernel (the most work a rebuild at the flight near radius can do).
-TEST(WcetFixtures, UnknownLayerRebuildSpreadsFromEveryNearColumn) {
+// One rebuild of the near-unknown layer with every voxel unknown, at the height where the near
+// disc makes the most work: most columns spread the kernel, and many need a distance per voxel.
+TEST(WcetFixtures, UnknownLayerRebuildAtTheHeightWithTheMostWork) {
     const FixtureReport r = run_fixture("unknown_layer");
     expect_within_budgets(r);
     EXPECT_EQ(r.status, "rebuilt");
     EXPECT_EQ(r.counter("rebuilds").value, 1);
     const WorkCounter spread = r.counter("spread_columns");
-    // The scanned square's corners lie beyond the near radius: about pi / 4 of it spreads.
-    EXPECT_GT(spread.value, spread.budget * 6 / 10);
+    EXPECT_GT(spread.value, spread.budget / 2);
     EXPECT_GT(spread.budget, 5000) << "thousands of columns lie within the top speed's radius";
     EXPECT_GT(r.counter("kernel_columns").value, 20);
+    // Columns cut by the sphere test every unknown level: far more tests than columns.
+    EXPECT_GT(r.counter("distance_tests").value, 10 * spread.budget);
+    // Outside the 3.2 m band (its middle is not the worst height).
+    EXPECT_GT(r.counter("height_off_band_middle_cm").value, 160);
 }
 
 TEST(WcetFixtures, SchedulerWorstTickHasEveryTaskDue) {
