@@ -8,10 +8,10 @@ bool InflationKernel::build(double radius_cells) {
     count_ = 0;
     column_count_ = 0;
     reach_ = 0;
-    half_heights_.fill(-1);
     if (!std::isfinite(radius_cells) || radius_cells < 0.0 || radius_cells > 100.0) return false;
     const double limit = radius_cells * radius_cells + 1e-6;
     const int reach = static_cast<int>(std::floor(radius_cells + 1e-6));
+    if (reach > kMaxReach) return false;
     for (int dz = -reach; dz <= reach; ++dz) {
         for (int dy = -reach; dy <= reach; ++dy) {
             for (int dx = -reach; dx <= reach; ++dx) {
@@ -41,15 +41,6 @@ bool InflationKernel::build(double radius_cells) {
             columns_[column_count_++] =
                 KernelColumn{static_cast<std::int8_t>(dx), static_cast<std::int8_t>(dy),
                              static_cast<std::int8_t>(half_height)};
-            if (dx >= 0 && dy >= 0) {
-                if (dx >= kHalfHeightSide || dy >= kHalfHeightSide) {
-                    count_ = 0;
-                    column_count_ = 0;
-                    return false;
-                }
-                half_heights_[static_cast<std::size_t>(dy * kHalfHeightSide + dx)] =
-                    static_cast<std::int8_t>(half_height);
-            }
         }
     }
     reach_ = reach;

@@ -38,18 +38,10 @@ class InflationKernel {
     const KernelOffset* end() const { return offsets_.data() + count_; }
     const KernelColumn* columns_begin() const { return columns_.data(); }
     const KernelColumn* columns_end() const { return columns_.data() + column_count_; }
-    // The column half height at horizontal offset (dx, dy), -1 where the kernel has no column.
-    int half_height_at(int dx, int dy) const {
-        dx = dx < 0 ? -dx : dx;
-        dy = dy < 0 ? -dy : dy;
-        if (dx > reach_ || dy > reach_) return -1;
-        return half_heights_[static_cast<std::size_t>(dy * kHalfHeightSide + dx)];
-    }
+    // The largest reach build accepts (a kernel that fits kMaxKernelColumns reaches no farther).
+    static constexpr int kMaxReach = 11;
 
   private:
-    // A kernel that fits kMaxKernelColumns reaches at most 11 cells.
-    static constexpr int kHalfHeightSide = 12;
-    std::array<std::int8_t, kHalfHeightSide * kHalfHeightSide> half_heights_{};
     std::array<KernelOffset, kMaxKernelOffsets> offsets_{};
     std::array<KernelColumn, kMaxKernelColumns> columns_{};
     std::size_t count_ = 0;

@@ -81,9 +81,9 @@ void RollingMap<N, Z, R>::refresh_unknown_layer() const {
         Clip{std::max(source.x0 - reach, window.x0), std::min(source.x1 + reach, window.x1),
              std::max(source.y0 - reach, window.y0), std::min(source.y1 + reach, window.y1)};
 
-    // The near levels grown by 0..reach levels (MapConfig::validate keeps reach <= 10).
-    std::array<ColumnBits, 12> grown{};
-    const auto last_grown = static_cast<std::size_t>(std::min<std::int32_t>(reach, 11));
+    // The near levels grown by 0..reach levels (a kernel column's half height is at most reach).
+    std::array<ColumnBits, InflationKernel::kMaxReach + 1> grown{};
+    const auto last_grown = static_cast<std::size_t>(reach);
     for (std::int32_t y = source.y0; y < source.y1; ++y) {
         for (std::int32_t x = source.x0; x < source.x1; ++x) {
             const ColumnBits unknown = unknown_bits_[column_index(x, y)];
