@@ -193,7 +193,7 @@ TEST(MapRolling, InflationEqualsARecomputationAfterRandomUpdates) {
     }
 }
 
-// With and without guarding hit neighbours (the boards guard).
+// With and without guarding hit neighbours (the boards guard), and with the endpoint mask.
 TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
     constexpr int kWidth = 64, kHeight = 48;
     const std::vector<Eigen::AlignedBox3d> world = {
@@ -205,9 +205,11 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
         images.push_back(test::render_depth(world, test::camera_to_world(body),
                                             test::small_intrinsics(), kWidth, kHeight));
     }
-    for (const bool guard_hits : {false, true}) {
+    for (int variant = 0; variant < 3; ++variant) {
+        const bool guard_hits = variant > 0;
         MapConfig config = base_config();
         config.guard_hit_neighbours = guard_hits;
+        config.target_mask_endpoints = variant == 2;
         // The boards' map: hit neighbours guarded and near unknown voxels inflated by the body
         // radius (the box and segment queries below then take the inflated, person's-box path).
         config.unknown_inflation_radius = guard_hits ? 0.2 : 0.0;
@@ -248,9 +250,9 @@ TEST(MapRolling, NoHeapWhileMovingIntegratingAndQuerying) {
                 }
             }
         }
-        EXPECT_GT(free_boxes, 0) << guard_hits;
-        EXPECT_GT(masked, 0u) << guard_hits;
-        EXPECT_EQ(masked_points, 10u) << guard_hits;
+        EXPECT_GT(free_boxes, 0) << variant;
+        EXPECT_GT(masked, 0u) << variant;
+        EXPECT_EQ(masked_points, 10u) << variant;
     }
 }
 
