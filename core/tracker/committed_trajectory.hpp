@@ -75,6 +75,13 @@ class CommittedTrajectory {
         return s.trajectory.state(s.trajectory.duration());
     }
 
+    // The trajectory flying at t (covers(t) must hold) and t's time within it.
+    traj::TrajectoryView path_at(Timestamp t, double& local) const {
+        const Slot& s = slot_at(t);
+        local = (t - s.start).seconds();
+        return s.trajectory.view();
+    }
+
     // Calls visit(Timestamp, const KinematicState&) every `step` seconds from `from` to the
     // end (and once there), at most `max_samples` times; stops when visit returns false.
     // Returns the number of calls.

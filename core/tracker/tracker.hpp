@@ -44,6 +44,7 @@ struct TrackerCounters {
     std::uint64_t earlier_stops = 0;      // plans flown up to an earlier safe stop than their end
     std::uint64_t safety_violations = 0;  // cycles whose committed trajectory collided
     std::uint64_t unverified_brakes = 0;  // brakes flown although not verified free
+    std::uint64_t path_brakes = 0;        // of brakes: along the committed trajectory
     std::uint64_t detections_used = 0;
     std::uint64_t depth_frames = 0;
     std::uint64_t depth_frames_deferred = 0;  // taking off with no target to mask yet

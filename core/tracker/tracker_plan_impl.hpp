@@ -279,19 +279,31 @@ bool Tracker<Caps>::stop_is_safe(Trajectory& trajectory, const map::OccupancyQue
 
 template <typename Caps>
 bool Tracker<Caps>::brake_from(Timestamp start) {
-    const traj::KinematicState from = plan_start(start);
     const FencedMap fenced(map_, fence());
-    const BrakePlan plan = plan_brake(from, fenced, config_.brakes());
+    double local = 0.0;
+    const traj::TrajectoryView flown = committed_.covers(start) ? committed_.path_at(start, local)
+                                                                : traj::TrajectoryView(nullptr, 0);
+    const BrakeChoice choice =
+        choose_brake(plan_start(start), flown, local, fenced, config_.brakes());
     // Replacing a brake in progress with an unverified one only restarts its deceleration
     // ramp (the vehicle would stop later, not sooner): keep the one being flown.
-    if (!plan.ok() && braking_ && !committed_.empty()) return false;
+    if (!choice.verified && braking_ && !committed_.empty()) return false;
     candidate_.clear();
-    if (!candidate_.push_back(plan.piece.coeffs, plan.piece.duration)) return false;
+    if (choice.use_path) {
+        for (int i = 0; i < choice.along.piece_count; ++i) {
+            const traj::PolynomialPiece& piece = choice.along.pieces[i];
+            if (!candidate_.push_back(piece.coeffs, piece.duration)) return false;
+        }
+        ++counters_.path_brakes;
+    } else if (!candidate_.push_back(choice.straight.piece.coeffs,
+                                     choice.straight.piece.duration)) {
+        return false;
+    }
     committed_.commit(candidate_, start);
     braking_ = true;
     ++counters_.brakes;
-    if (!plan.ok()) ++counters_.unverified_brakes;
-    return plan.ok();
+    if (!choice.verified) ++counters_.unverified_brakes;
+    return choice.verified;
 }
 
 }  // namespace kestrel::tracker
