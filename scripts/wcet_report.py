@@ -67,14 +67,16 @@ def main(results_path, out_path):
         # stand-off and the retreat plan one hybrid A* budget and one back-end budget, the
         # grid search (the re-location's with the repair's bridges, or the guided plan's) one
         # grid budget. Up to two corridors (the retreat plan; a failed join). One safe-stop
-        # check, of the plan that is committed. The near-unknown layer is rebuilt once, when
-        # the cycle starts (the other fixtures build theirs in setup).
+        # check, of the plan that is committed. Up to two brakes (a failed plan's, then the
+        # safety net's). The near-unknown layer is rebuilt once, when the cycle starts (the
+        # other fixtures build theirs in setup).
         search = max(ir(b, "search_budget") or 0, ir(b, "grid_relocate") or 0,
                      ir(b, "grid_guided") or 0)
         out["plan"] = ("unknown_layer + max(search_budget, grid_relocate, grid_guided)"
-                       " + 2 x corridor + backend + safe_stop",
+                       " + 2 x corridor + backend + safe_stop + 2 x emergency_brake",
                        (ir(b, "unknown_layer") or 0) + search + 2 * (ir(b, "corridor") or 0) +
-                       (ir(b, "backend") or 0) + (ir(b, "safe_stop") or 0))
+                       (ir(b, "backend") or 0) + (ir(b, "safe_stop") or 0) +
+                       2 * (ir(b, "emergency_brake") or 0))
         return out
 
     failed = []
@@ -104,9 +106,12 @@ def main(results_path, out_path):
     w("  at the top speed), one search, guided")
     w("  grid search or re-location, two corridors, one back-end call at its budget and the")
     w("  safe-stop check of the plan it commits (brakes from its end and from every earlier")
-    w("  point tried, all failing). The safety checks of a cycle (the committed trajectory and")
-    w("  a brake after it against the map, at most `tracker_safety_max_samples` samples) and")
-    w("  the state machine are not in a fixture (see the margin).")
+    w("  point tried, all failing) and two brakes of the vehicle (a failed plan's, then the")
+    w("  safety net's; each the straight brake, the brake after the committed trajectory's")
+    w("  end and the brake along it, all failing). The safety checks of a cycle (the committed")
+    w("  trajectory and a brake after it against the map, at most")
+    w("  `tracker_safety_max_samples` samples) and the state machine are not in a fixture (see")
+    w("  the margin).")
     w("- Cache misses, interrupts and the OS are not modelled; the margin must cover them.")
     w("")
     w("## Work counters (machine-independent)")

@@ -153,6 +153,17 @@ TEST(WcetFixtures, SafeStopTriesEveryBrakeAndFindsNone) {
     EXPECT_GT(r.counter("samples").value, brakes.value * 600);
 }
 
+TEST(WcetFixtures, EmergencyBrakeTriesEveryBrakeAndNoneIsFree) {
+    const FixtureReport r = run_fixture("emergency_brake");
+    expect_within_budgets(r);
+    EXPECT_EQ(r.status, "unverified") << "the walls must be inside every brake's path";
+    const WorkCounter pieces = r.counter("path_brake_pieces");
+    EXPECT_EQ(pieces.value, pieces.budget) << "the brake along the trajectory was built";
+    // Three brakes (straight, after the end, along the path) of six candidates each, the
+    // gentlest at the top speed well over a second long.
+    EXPECT_GT(r.counter("samples").value, 3 * 600);
+}
+
 // One rebuild of the near-unknown layer with every voxel unknown, at the height where the near
 // disc makes the most work: most columns spread the kernel, and many need a distance per voxel.
 TEST(WcetFixtures, UnknownLayerRebuildAtTheHeightWithTheMostWork) {
