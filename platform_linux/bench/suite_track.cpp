@@ -51,7 +51,7 @@ struct MissionRecord {
     double min_clearance_m = 0.0;
     double min_target_distance_m = 0.0;
     double visible_share = 0.0;
-    std::uint64_t plans = 0, brakes = 0, safety_violations = 0;
+    std::uint64_t plans = 0, brakes = 0, path_brakes = 0, safety_violations = 0;
     double wall_s = 0.0;
     std::vector<std::int64_t> predict_us, front_us, back_us, total_us;  // per planning cycle
 };
@@ -105,6 +105,7 @@ MissionRecord fly(const TrackOptions& o, const Params& params, int scenario, int
     m.visible_share = r.visible_share;
     m.plans = r.plans;
     m.brakes = r.brakes;
+    m.path_brakes = r.path_brakes;
     m.safety_violations = r.safety_violations;
     m.wall_s = r.wall_s;
     const auto us = [](double ms) { return static_cast<std::int64_t>(std::llround(ms * 1e3)); };
@@ -132,6 +133,7 @@ nlohmann::json record_json(const MissionRecord& m) {
                         {"target_visible_share", m.visible_share},
                         {"plans", m.plans},
                         {"brakes", m.brakes},
+                        {"path_brakes", m.path_brakes},
                         {"safety_violations", m.safety_violations},
                         {"wall_s", m.wall_s}};
     const std::pair<const char*, const std::vector<std::int64_t>*> stages[] = {
@@ -174,6 +176,7 @@ MissionRecord record_from_json(const nlohmann::json& j) {
     m.visible_share = j.at("target_visible_share").get<double>();
     m.plans = j.at("plans").get<std::uint64_t>();
     m.brakes = j.at("brakes").get<std::uint64_t>();
+    m.path_brakes = j.at("path_brakes").get<std::uint64_t>();
     m.safety_violations = j.at("safety_violations").get<std::uint64_t>();
     m.wall_s = j.at("wall_s").get<double>();
     const nlohmann::json& c = j.at("cycles_us");
@@ -223,7 +226,7 @@ nlohmann::json scenario_row(int scenario, const std::vector<const MissionRecord*
     int collisions = 0, collided = 0, takeoff_failures = 0;
     double min_clearance = ms[0]->min_clearance_m, min_distance = ms[0]->min_target_distance_m;
     double rate_sum = 0.0, wall = 0.0;
-    std::uint64_t brakes = 0, violations = 0;
+    std::uint64_t brakes = 0, path_brakes = 0, violations = 0;
     for (const MissionRecord* m : ms) {
         rates.push_back(m->tracking_rate);
         rate_sum += m->tracking_rate;
@@ -233,6 +236,7 @@ nlohmann::json scenario_row(int scenario, const std::vector<const MissionRecord*
         min_clearance = std::min(min_clearance, m->min_clearance_m);
         min_distance = std::min(min_distance, m->min_target_distance_m);
         brakes += m->brakes;
+        path_brakes += m->path_brakes;
         violations += m->safety_violations;
         wall += m->wall_s;
         speeds.push_back(m->wall_s > 0.0 ? m->flown_s / m->wall_s : 0.0);
@@ -259,6 +263,7 @@ nlohmann::json scenario_row(int scenario, const std::vector<const MissionRecord*
             {"min_target_distance_m", min_distance},
             {"planning_cycles", total.size()},
             {"brakes", brakes},
+            {"path_brakes", path_brakes},
             {"safety_violations", violations},
             {"t_predict_ms_median", percentile(to_ms(predict), 0.5)},
             {"t_front_ms_median", percentile(front_ms, 0.5)},

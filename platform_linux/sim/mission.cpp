@@ -282,6 +282,7 @@ MissionResult run_mission(const Scenario& scenario, const Params& params_in,
     result.plans = recorder.plans;
     result.plans_committed = counters.plans_committed;
     result.brakes = counters.brakes;
+    result.path_brakes = counters.path_brakes;
     result.safety_violations = counters.safety_violations;
     result.detections_used = counters.detections_used;
     result.depth_frames = counters.depth_frames;

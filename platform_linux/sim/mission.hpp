@@ -65,6 +65,7 @@ struct MissionResult {
     std::uint64_t plans = 0;
     std::uint64_t plans_committed = 0;
     std::uint64_t brakes = 0;
+    std::uint64_t path_brakes = 0;  // of brakes: along the committed trajectory
     std::uint64_t safety_violations = 0;
     std::uint32_t expansions_max = 0;
     double expansions_median = 0.0;

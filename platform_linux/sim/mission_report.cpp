@@ -45,6 +45,7 @@ nlohmann::json mission_report_json(const MissionResult& r) {
          {{"plans", r.plans},
           {"plans_committed", r.plans_committed},
           {"brakes", r.brakes},
+          {"path_brakes", r.path_brakes},
           {"safety_violations", r.safety_violations},
           {"expansions_median", r.expansions_median},
           {"expansions_max", r.expansions_max},
@@ -85,9 +86,9 @@ void print_mission_summary(const MissionResult& r, std::ostream& out) {
         << r.front_ms.p99 << ", back " << r.back_ms.median << " / " << r.back_ms.p99 << ", predict "
         << r.predict_ms.median << " / " << r.predict_ms.p99 << "\n";
     out << "  work: " << r.plans << " plans, " << r.plans_committed << " committed, " << r.brakes
-        << " brakes, " << r.safety_violations << " safety violations, expansions median "
-        << r.expansions_median << " max " << r.expansions_max << ", back-end iterations max "
-        << r.backend_iterations_max << "\n";
+        << " brakes (" << r.path_brakes << " along the path), " << r.safety_violations
+        << " safety violations, expansions median " << r.expansions_median << " max "
+        << r.expansions_max << ", back-end iterations max " << r.backend_iterations_max << "\n";
     out << "  tasks (runs / slips / overruns / max ms):";
     for (const TaskReport& t : r.tasks)
         out << " " << t.name << " " << t.runs << "/" << t.slips << "/" << t.overruns << "/"
