@@ -13,6 +13,7 @@ namespace {
 // and covers v0 T / 2.
 constexpr double kPeakOverMean = 1.5;
 constexpr double kMinDuration = 0.3;
+constexpr double kAtRestSpeed = 1.0e-3;  // m/s: slower than this, a trajectory ends at rest
 
 // Samples one piece against the limit and the map; clears the flags it finds broken.
 template <typename Plan>
@@ -67,8 +68,8 @@ struct FlownPath {
 
     double end() const { return path.duration() + (after_end ? after_end->duration : 0.0); }
     bool ends_at_rest() const {
-        return after_end ? after_end->velocity(after_end->duration).norm() < 1.0e-3
-                         : path.velocity(path.duration()).norm() < 1.0e-3;
+        return after_end ? after_end->velocity(after_end->duration).norm() < kAtRestSpeed
+                         : path.velocity(path.duration()).norm() < kAtRestSpeed;
     }
     traj::KinematicState state(double s) const {
         const double into_brake = s - path.duration();
@@ -115,16 +116,14 @@ PathBrake evaluate_path(const FlownPath& path, double from_time, double duration
     return plan;
 }
 
-}  // namespace
-
-BrakePlan plan_brake(const traj::KinematicState& from, const map::OccupancyQuery& map,
-                     const BrakeConfig& config) {
-    double candidates[kCandidates];
-    brake_durations(from.v.norm(), config, candidates);
-    BrakePlan hardest_plan;
+// The first of the candidate durations whose brake (`evaluate(duration)`) is free and within
+// limits, else the hardest; either way with the samples of every candidate tried.
+template <typename Plan, typename Evaluate>
+Plan first_verified(const double (&durations)[kCandidates], const Evaluate& evaluate) {
+    Plan hardest_plan;
     int samples = 0;
     for (int i = 0; i < kCandidates; ++i) {
-        BrakePlan plan = evaluate(from, candidates[i], map, config);
+        Plan plan = evaluate(durations[i]);
         samples += plan.samples;
         if (plan.ok()) {
             plan.samples = samples;
@@ -136,27 +135,26 @@ BrakePlan plan_brake(const traj::KinematicState& from, const map::OccupancyQuery
     return hardest_plan;
 }
 
+}  // namespace
+
+BrakePlan plan_brake(const traj::KinematicState& from, const map::OccupancyQuery& map,
+                     const BrakeConfig& config) {
+    double candidates[kCandidates];
+    brake_durations(from.v.norm(), config, candidates);
+    return first_verified<BrakePlan>(
+        candidates, [&](double duration) { return evaluate(from, duration, map, config); });
+}
+
 PathBrake plan_path_brake(const traj::TrajectoryView& path, double from_time,
                           const map::OccupancyQuery& map, const BrakeConfig& config,
                           const traj::PolynomialPiece* after_end) {
-    PathBrake plan;
-    if (path.empty() || !std::isfinite(from_time)) return plan;
+    if (path.empty() || !std::isfinite(from_time)) return PathBrake{};
     const FlownPath flown{path, after_end};
     double candidates[kCandidates];
     brake_durations(path.velocity(from_time).norm(), config, candidates);
-    PathBrake hardest_plan;
-    int samples = 0;
-    for (int i = 0; i < kCandidates; ++i) {
-        PathBrake candidate = evaluate_path(flown, from_time, candidates[i], map, config);
-        samples += candidate.samples;
-        if (candidate.ok()) {
-            candidate.samples = samples;
-            return candidate;
-        }
-        if (i == kHardest) hardest_plan = candidate;
-    }
-    hardest_plan.samples = samples;
-    return hardest_plan;
+    return first_verified<PathBrake>(candidates, [&](double duration) {
+        return evaluate_path(flown, from_time, duration, map, config);
+    });
 }
 
 BrakeChoice choose_brake(const traj::KinematicState& from, const traj::TrajectoryView& flown,
@@ -167,13 +165,14 @@ BrakeChoice choose_brake(const traj::KinematicState& from, const traj::Trajector
     choice.samples = choice.straight.samples;
     if (!choice.straight.ok() && !flown.empty()) {
         const traj::KinematicState end = flown.state(flown.duration());
+        const bool ends_moving = end.v.norm() > kAtRestSpeed;
         BrakePlan after_end;
-        if (end.v.norm() > 1.0e-3) {
+        if (ends_moving) {
             after_end = plan_brake(end, map, config);
             choice.samples += after_end.samples;
         }
         choice.along = plan_path_brake(flown, from_time, map, config,
-                                       end.v.norm() > 1.0e-3 ? &after_end.piece : nullptr);
+                                       ends_moving ? &after_end.piece : nullptr);
         choice.samples += choice.along.samples;
     }
     const BrakePlan& straight = choice.straight;
