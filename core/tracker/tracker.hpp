@@ -61,6 +61,10 @@ class Tracker {
     using Committed = CommittedTrajectory<Caps::kTrajectoryPieces>;
 
     using Snapshot = SetpointSnapshot<Caps::kTrajectoryPieces>;
+    // brake_from commits a path brake's pieces as one trajectory; one that did not fit would
+    // leave the vehicle on the trajectory it meant to brake from.
+    static_assert(Caps::kTrajectoryPieces >= static_cast<std::size_t>(kPathBrakePieces),
+                  "a path brake must fit one committed trajectory");
 
     Tracker() : predictor_(method_) {}
     Tracker(const Tracker&) = delete;
