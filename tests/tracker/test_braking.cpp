@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "alloc_guard.hpp"
 #include "tracker/braking.hpp"
 #include "traj/boundary_quintic.hpp"
 #include "traj/piecewise_trajectory.hpp"
@@ -157,6 +158,22 @@ TEST(PathBrake, BlockedEverywhereItReportsTheHardestWithItsBlockedSamples) {
     }
     EXPECT_EQ(brake.blocked, own_samples);
     EXPECT_GT(brake.samples, own_samples);  // every candidate was tried
+}
+
+// The brake runs in the plan task's steady state (an emergency, HOLD): its worst case, every
+// candidate of the straight brake, the brake after the end and the path brake tried, must not
+// touch the heap.
+TEST(ChooseBrake, TryingEveryBrakeTouchesNoHeap) {
+    const traj::PiecewiseTrajectory<16> path = turn();
+    const OneBoxMap map(Eigen::AlignedBox3d(Eigen::Vector3d(-5, -5, 0), Eigen::Vector3d(5, 5, 3)));
+    const traj::KinematicState from = path.state(0.2);
+    BrakeChoice choice;
+    {
+        const kestrel::test::NoHeapScope no_heap("choose_brake");
+        choice = choose_brake(from, path.view(), 0.2, map, BrakeConfig());
+    }
+    EXPECT_FALSE(choice.verified);
+    EXPECT_EQ(choice.along.piece_count, kPathBrakePieces) << "the path brake was tried";
 }
 
 TEST(ChooseBrake, TheStraightBrakeWhenItIsFreeWithoutTryingThePath) {
