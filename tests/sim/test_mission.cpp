@@ -51,9 +51,15 @@ TEST(MissionSlow, EachScenarioClassTakesOffTracksAndNeverCollides) {
 // aimed at where the person is when it starts arrives about half a second later, so the gap
 // settles near the stand-off plus that half second of running; aiming at where the person will
 // be `tracker_goal_lead_s` later takes most of that back.
+// The lead is measured with the whole-box target mask and the 0.9 / 0.8 m stand-off it was tuned
+// with (session 19): under the boards' endpoint mask the unseen space just ahead of the person
+// is not exempt, and aiming ahead closes almost nothing (docs/architecture.md, target mask).
 double settled_gap_to_a_straight_runner(double goal_lead_s) {
     Params params = board_params();
     params.tracker_goal_lead_s = goal_lead_s;
+    params.map_target_mask_endpoints = false;
+    params.tracker_standoff_distance_m = 0.9;
+    params.tracker_min_target_distance_m = 0.8;
     Scenario s;
     s.name = "straight-runner";
     s.duration_s = 26.0;
@@ -85,7 +91,7 @@ double settled_gap_to_a_straight_runner(double goal_lead_s) {
 }
 
 // The boards leave the lead at 0: with Kestrel's own prediction aiming ahead costs more than it
-// gains (docs/benchmarks.md); with an exact future 0.25 s is the measured best.
+// gains (docs/benchmarks.md); with an exact future and the box mask 0.25 s is the measured best.
 TEST(MissionSlow, AimingAheadOfARunnerClosesTheGapThatAimingAtThemLeaves) {
     const double at_them = settled_gap_to_a_straight_runner(0.0);
     const double ahead = settled_gap_to_a_straight_runner(0.25);
