@@ -53,7 +53,7 @@ TEST(MissionSlow, EachScenarioClassTakesOffTracksAndNeverCollides) {
 // be `tracker_goal_lead_s` later takes most of that back.
 // The lead is measured with the whole-box target mask and the 0.9 / 0.8 m stand-off it was tuned
 // with (session 16): under the boards' endpoint mask the unseen space just ahead of the person
-// is not exempt, and aiming ahead closes almost nothing (docs/architecture.md, target mask).
+// is not exempt, and aiming ahead closes nothing (docs/architecture.md, target mask).
 double settled_gap_to_a_straight_runner(double goal_lead_s) {
     Params params = board_params();
     params.tracker_goal_lead_s = goal_lead_s;
