@@ -4,7 +4,8 @@
 //   kestrel_replay LOG [--csv DIR] [--report DIR] [--quiet]
 //
 // --csv writes cycles.csv, setpoints.csv and commands.csv (the replayed decisions, each with
-// whether it matched the log); --report writes report.json and report.html like kestrel_sim,
+// whether it matched the log) and, for a simulator log, truth.csv (the recorded truth samples:
+// where the person and the vehicle really were, for analyses of a mission); --report writes report.json and report.html like kestrel_sim,
 // from what the log carries. Exit codes: 0 every decision matched an intact log; 1 a
 // divergence, or a damaged log whose intact part was replayed; 2 bad arguments or an unusable
 // log (unreadable header, another board, bad parameters).
@@ -57,6 +58,22 @@ std::FILE* open_csv(const std::filesystem::path& path, const char* header) {
     std::FILE* f = std::fopen(path.string().c_str(), "w");
     if (f != nullptr) std::fputs(header, f);
     return f;
+}
+
+// The simulator's truth samples (10 Hz, mission time: seconds since tracking began).
+bool write_truth_csv(const std::filesystem::path& path, const sim::MissionTrace& trace) {
+    std::FILE* f = open_csv(path,
+                            "t_s,target_x,target_y,target_z,uav_x,uav_y,uav_z,state,distance_m,"
+                            "target_visible,clearance_m,yaw\n");
+    if (f == nullptr) return false;
+    for (const sim::TraceSample& s : trace.samples) {
+        const bool named = s.state >= 0 && s.state < static_cast<int>(trace.state_names.size());
+        std::fprintf(f, "%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%d,%.17g,%.17g\n",
+                     s.t, s.target.x(), s.target.y(), s.target.z(), s.vehicle.x(), s.vehicle.y(),
+                     s.vehicle.z(), named ? trace.state_names[s.state].c_str() : "unknown",
+                     s.horizontal_distance, s.target_visible ? 1 : 0, s.clearance, s.yaw);
+    }
+    return std::fclose(f) == 0;
 }
 
 }  // namespace
@@ -134,6 +151,11 @@ int main(int argc, char** argv) {
     const flightlog::ReplayResult result = flightlog::replay_log(args.log, options);
     for (std::FILE* f : {cycles_csv, setpoints_csv, commands_csv})
         if (f != nullptr) std::fclose(f);
+    if (!args.csv.empty() && side.has_world &&
+        !write_truth_csv(std::filesystem::path(args.csv) / "truth.csv", side.trace)) {
+        std::cerr << "kestrel_replay: cannot write truth.csv in " << args.csv << "\n";
+        return 2;
+    }
     const std::string summary = flightlog::describe(result);
     if (!result.usable) {
         std::cerr << "kestrel_replay: " << args.log << ": " << summary;

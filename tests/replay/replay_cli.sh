@@ -18,9 +18,15 @@ rc=0
 cat "$work/out.txt"
 [[ $rc -eq 0 ]] || fail "intact log: exit $rc"
 grep -q identical "$work/out.txt" || fail "no 'identical' in the summary"
-for f in csv/cycles.csv csv/setpoints.csv csv/commands.csv report/report.json report/report.html; do
+for f in csv/cycles.csv csv/setpoints.csv csv/commands.csv csv/truth.csv report/report.json \
+  report/report.html; do
   [[ -s "$work/$f" ]] || fail "missing $f"
 done
+# Truth: one row per recorded 10 Hz sample after the header, the vehicle's distance to the person.
+truth_rows=$(($(wc -l <"$work/csv/truth.csv") - 1))
+[[ $truth_rows -ge 4 ]] || fail "truth.csv: $truth_rows samples for a 0.5 s mission"
+awk -F, 'NR > 1 && ($9 < 0 || $9 > 20) { bad = 1 } END { exit bad }' "$work/csv/truth.csv" ||
+  fail "truth.csv: a distance out of range"
 [[ "$(jq .replay.identical "$work/report/report.json")" == "true" ]] || fail "report.json: not identical"
 
 size=$(stat -c %s "$work/m.klog")
