@@ -5,10 +5,10 @@
 //
 // --csv writes cycles.csv, setpoints.csv and commands.csv (the replayed decisions, each with
 // whether it matched the log) and, for a simulator log, truth.csv (the recorded truth samples:
-// where the person and the vehicle really were, for analyses of a mission); --report writes report.json and report.html like kestrel_sim,
-// from what the log carries. Exit codes: 0 every decision matched an intact log; 1 a
-// divergence, or a damaged log whose intact part was replayed; 2 bad arguments or an unusable
-// log (unreadable header, another board, bad parameters).
+// where the person and the vehicle really were, for analyses of a mission); --report writes
+// report.json and report.html like kestrel_sim, from what the log carries. Exit codes: 0 every
+// decision matched an intact log; 1 a divergence, or a damaged log whose intact part was replayed;
+// 2 bad arguments or an unusable log (unreadable header, another board, bad parameters).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -68,8 +68,8 @@ bool write_truth_csv(const std::filesystem::path& path, const sim::MissionTrace&
     if (f == nullptr) return false;
     for (const sim::TraceSample& s : trace.samples) {
         const bool named = s.state >= 0 && s.state < static_cast<int>(trace.state_names.size());
-        std::fprintf(f, "%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%d,%.17g,%.17g\n",
-                     s.t, s.target.x(), s.target.y(), s.target.z(), s.vehicle.x(), s.vehicle.y(),
+        std::fprintf(f, "%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%d,%.17g,%.17g\n", s.t,
+                     s.target.x(), s.target.y(), s.target.z(), s.vehicle.x(), s.vehicle.y(),
                      s.vehicle.z(), named ? trace.state_names[s.state].c_str() : "unknown",
                      s.horizontal_distance, s.target_visible ? 1 : 0, s.clearance, s.yaw);
     }
