@@ -27,6 +27,9 @@ truth_rows=$(($(wc -l <"$work/csv/truth.csv") - 1))
 [[ $truth_rows -ge 4 ]] || fail "truth.csv: $truth_rows samples for a 0.5 s mission"
 awk -F, 'NR > 1 && ($9 < 0 || $9 > 20) { bad = 1 } END { exit bad }' "$work/csv/truth.csv" ||
   fail "truth.csv: a distance out of range"
+# The loss analysis reads it: one mission, its flown time from the samples.
+"$(dirname "$0")/../../scripts/mission_losses.py" "$work/csv" >"$work/losses.txt"
+grep -q "^1 missions, " "$work/losses.txt" || fail "mission_losses.py: $(cat "$work/losses.txt")"
 [[ "$(jq .replay.identical "$work/report/report.json")" == "true" ]] || fail "report.json: not identical"
 
 size=$(stat -c %s "$work/m.klog")
