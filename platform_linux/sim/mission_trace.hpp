@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,13 @@ struct MissionTrace {
     std::vector<TraceSample> samples;      // at a fixed rate (10 Hz)
     std::vector<PlanTiming> plans;         // one per planning cycle that planned
     double tracking_distance_m = 3.0;      // the r_t threshold, drawn on the distance plot
+
+    // The name of a sample's state; "state N" for a number the trace has no name for.
+    std::string state_name(int state) const {
+        if (state >= 0 && static_cast<std::size_t>(state) < state_names.size())
+            return state_names[static_cast<std::size_t>(state)];
+        return "state " + std::to_string(state);
+    }
 };
 
 }  // namespace kestrel::sim

@@ -33,13 +33,6 @@ const char* state_colour(int state) {
     return kStateColours[((state % n) + n) % n];
 }
 
-std::string state_name(const MissionTrace& trace, int state) {
-    if (state >= 0 && static_cast<std::size_t>(state) < trace.state_names.size()) {
-        return trace.state_names[static_cast<std::size_t>(state)];
-    }
-    return "state " + std::to_string(state);
-}
-
 bool finite_xy(const Eigen::Vector3d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 
 // Evenly strided indices into `valid` (both ends kept) plus every `keep` index, at most
@@ -201,7 +194,7 @@ void write_legend(std::ostream& out, const MissionTrace& trace) {
            "(share of samples):</li>\n";
     for (std::size_t i = 0; i < states.size(); ++i) {
         out << "<li><span class=\"swatch\" style=\"background:" << state_colour(states[i])
-            << "\"></span>UAV: " << esc(state_name(trace, states[i])) << " <span class=\"note\">"
+            << "\"></span>UAV: " << esc(trace.state_name(states[i])) << " <span class=\"note\">"
             << num(100.0 * static_cast<double>(counts[i]) /
                    static_cast<double>(trace.samples.size()))
             << " %</span></li>\n";
@@ -268,7 +261,7 @@ void write_distance(std::ostream& out, const MissionTrace& trace) {
             out << "<rect x=\"" << num(a.px(ta)) << "\" y=\"" << num(a.top + a.height + 40)
                 << "\" width=\"" << num(std::max(0.5, a.px(tb) - a.px(ta)))
                 << "\" height=\"10\" fill=\"" << state_colour(r.state) << "\"><title>"
-                << esc(state_name(trace, r.state)) << "</title></rect>";
+                << esc(trace.state_name(r.state)) << "</title></rect>";
         }
         out << "</g><text class=\"note\" x=\"" << num(a.left - 5) << "\" y=\""
             << num(a.top + a.height + 49) << "\" text-anchor=\"end\">state</text>\n";

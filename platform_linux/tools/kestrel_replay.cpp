@@ -67,11 +67,10 @@ bool write_truth_csv(const std::filesystem::path& path, const sim::MissionTrace&
                             "target_visible,clearance_m,yaw\n");
     if (f == nullptr) return false;
     for (const sim::TraceSample& s : trace.samples) {
-        const bool named = s.state >= 0 && s.state < static_cast<int>(trace.state_names.size());
         std::fprintf(f, "%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%d,%.17g,%.17g\n", s.t,
                      s.target.x(), s.target.y(), s.target.z(), s.vehicle.x(), s.vehicle.y(),
-                     s.vehicle.z(), named ? trace.state_names[s.state].c_str() : "unknown",
-                     s.horizontal_distance, s.target_visible ? 1 : 0, s.clearance, s.yaw);
+                     s.vehicle.z(), trace.state_name(s.state).c_str(), s.horizontal_distance,
+                     s.target_visible ? 1 : 0, s.clearance, s.yaw);
     }
     return std::fclose(f) == 0;
 }
